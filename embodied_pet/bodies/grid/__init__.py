@@ -1,0 +1,1 @@
+"""The paper's 2D grid world and the grid pet."""

@@ -1,0 +1,115 @@
+"""The ``embodied-pet`` command: ``run`` an episode (the default) or ``explain`` the step hierarchy."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+from typing import Any, NoReturn
+
+from embodied_pet import config as config_mod
+from embodied_pet.config import ConfigError
+
+EXIT_BAD_INPUT = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line, with exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see --help)\n")
+
+
+def _add_run_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--body", help="mujoco (default) or grid")
+    p.add_argument("--ticks", type=int, help="number of agent ticks (default 2000)")
+    p.add_argument("--seed", type=int, help="random seed (default 0)")
+    p.add_argument("--out", type=Path, help="run folder (default runs/<body>-seed<seed>-<time>)")
+    p.add_argument("--config", type=Path, help="JSON file with configuration fields to override")
+    p.add_argument("--layout", help="grid layout: open (default) or wall")
+    p.add_argument("--room", help="MuJoCo room variant (default, blocked, three_docks, small)")
+    p.add_argument("--play-off", type=float, default=None,
+                   help="also switch play off when play falls to this level (default: only when "
+                        "hunger preempts; 0.0 can deadlock, see the README)")
+    p.add_argument("--no-video", action="store_true", help="do not render video.mp4")
+    p.add_argument("--no-rerun", action="store_true", help="do not write recording.rrd")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="embodied-pet", description=__doc__)
+    sub = p.add_subparsers(dest="command", parser_class=_Parser)
+    _add_run_options(sub.add_parser("run", help="run an episode and write its run folder"))
+    sub.add_parser("explain", help="print the hunger and play step hierarchies as trees")
+    return p
+
+
+def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
+    """Defaults, then the config file, then the command-line options; validated."""
+    cfg = config_mod.load(args.config) if args.config else config_mod.defaults()
+    for key in ("body", "ticks", "seed"):
+        value = getattr(args, key)
+        if value is not None:
+            cfg[key] = value
+    if args.layout is not None:
+        cfg["grid"]["layout"] = args.layout
+    if args.room is not None:
+        cfg["mujoco"]["room"] = args.room
+    if args.play_off is not None:
+        cfg["arbiter"]["play_off"] = args.play_off
+    return config_mod.validate(cfg)
+
+
+def _explain() -> int:
+    from embodied_pet.core.display import render_tree
+    from embodied_pet.skills import pet
+
+    for process in pet.processes():
+        print(render_tree(process, pet.PRIMITIVES))
+        print()
+    return 0
+
+
+def _run(args: argparse.Namespace) -> int:
+    from embodied_pet import runner
+
+    cfg = resolve_config(args)
+    out = args.out or Path("runs") / (
+        f"{cfg['body']}-seed{cfg['seed']}-{time.strftime('%Y%m%d-%H%M%S')}")
+    bar = None
+    if not args.quiet:
+        from tqdm import tqdm
+
+        bar = tqdm(total=cfg["ticks"], unit="tick", desc=f"{cfg['body']} pet", leave=False)
+    try:
+        runner.run(cfg, out, progress=(lambda _n: bar.update(1)) if bar else None)
+    finally:
+        if bar is not None:
+            bar.close()
+    print(f"run folder: {out}")
+    for name in sorted(p.name for p in out.iterdir()):
+        print(f"  {out / name}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the exit code (2 for bad input, with a one-line message)."""
+    argv = sys.argv[1:] if argv is None else argv
+    if not argv or argv[0].startswith("-") and argv[0] not in ("-h", "--help"):
+        argv = ["run", *argv]
+    args = parser().parse_args(argv)
+    try:
+        if args.command == "explain":
+            return _explain()
+        return _run(args)
+    except ConfigError as exc:
+        print(f"embodied-pet: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("embodied-pet: interrupted; no run folder was written", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

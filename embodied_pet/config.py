@@ -1,0 +1,144 @@
+"""Run configuration: every threshold, rate and option, the paper's values as defaults, validated.
+
+A configuration is plain data (JSON-able). :func:`load` merges a JSON file over the defaults and
+:func:`validate` checks every field; a bad value raises :class:`ConfigError` naming the field and
+the allowed values.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+from embodied_pet.core.arbiter import TriggerPolicy
+
+
+class ConfigError(ValueError):
+    """A configuration value is invalid; the message names the field and the allowed values."""
+
+
+BODIES = ("mujoco", "grid")
+
+DEFAULTS: dict[str, Any] = {
+    "body": "mujoco",
+    "ticks": 2000,
+    "seed": 0,
+    "arbiter": {
+        "hunger_on": 0.7,
+        "hunger_off": 0.0,
+        "hunger_yields_below": 0.2,
+        "play_on": 0.8,
+        "play_requires_hunger_below": 0.2,
+        "play_off": None,
+    },
+    "heading_tolerance_deg": 30.0,
+    "trace_detail": True,
+    "grid": {
+        "layout": "open",
+        "hunger_per_move": 0.01,
+        "hunger_per_eating_tick": -0.1,
+        "play_per_idle_tick": 0.05,
+        "play_per_playing_tick": -0.1,
+        "initial_hunger": 0.0,
+        "initial_play": 0.0,
+    },
+    "mujoco": {
+        "room": "default",
+    },
+}
+
+
+def defaults() -> dict[str, Any]:
+    """A fresh copy of the default configuration."""
+    return copy.deepcopy(DEFAULTS)
+
+
+def merge(base: dict[str, Any], override: dict[str, Any], where: str = "") -> dict[str, Any]:
+    """``base`` updated with ``override``; unknown keys raise ConfigError naming the valid ones."""
+    out = copy.deepcopy(base)
+    for key, value in override.items():
+        name = f"{where}{key}"
+        if key not in base:
+            raise ConfigError(f"unknown config field {name!r}; valid fields: {sorted(base)}")
+        if isinstance(base[key], dict):
+            if not isinstance(value, dict):
+                raise ConfigError(f"config field {name!r} must be an object, got {value!r}")
+            out[key] = merge(base[key], value, f"{name}.")
+        else:
+            out[key] = value
+    return out
+
+
+def load(path: str | Path) -> dict[str, Any]:
+    """Read a JSON config file (fields as in :data:`DEFAULTS`, all optional) over the defaults."""
+    p = Path(path)
+    try:
+        data = json.loads(p.read_text())
+    except FileNotFoundError:
+        raise ConfigError(f"config file {str(p)!r} does not exist") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"config file {str(p)!r} is not valid JSON: {exc}") from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"config file {str(p)!r} must hold a JSON object, got {type(data).__name__}")
+    return merge(DEFAULTS, data)
+
+
+def _number(cfg: dict[str, Any], key: str, where: str, lo: float, hi: float,
+            allow_none: bool = False) -> None:
+    value = cfg[key]
+    if value is None and allow_none:
+        return
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    if not ok or not lo <= value <= hi:
+        extra = " or null" if allow_none else ""
+        raise ConfigError(f"{where}{key} must be a number in [{lo}, {hi}]{extra}, got {value!r}")
+
+
+def _integer(cfg: dict[str, Any], key: str, lo: int) -> None:
+    value = cfg[key]
+    if not isinstance(value, int) or isinstance(value, bool) or value < lo:
+        raise ConfigError(f"{key} must be an integer >= {lo}, got {value!r}")
+
+
+def validate(cfg: dict[str, Any]) -> dict[str, Any]:
+    """Check every field; return ``cfg`` unchanged or raise ConfigError."""
+    if cfg["body"] not in BODIES:
+        raise ConfigError(f"body must be one of {list(BODIES)}, got {cfg['body']!r}")
+    _integer(cfg, "ticks", 0)
+    _integer(cfg, "seed", 0)
+    arb = cfg["arbiter"]
+    for key in ("hunger_on", "hunger_off", "hunger_yields_below", "play_on",
+                "play_requires_hunger_below"):
+        _number(arb, key, "arbiter.", 0.0, 1.0)
+    _number(arb, "play_off", "arbiter.", 0.0, 1.0, allow_none=True)
+    for on, off in (("hunger_on", "hunger_off"), ("play_on", "play_off")):
+        if arb[off] is not None and arb[on] < arb[off]:
+            raise ConfigError(
+                f"arbiter.{on} ({arb[on]}) must not be below arbiter.{off} ({arb[off]}): "
+                f"the process would switch off before it switches on"
+            )
+    _number(cfg, "heading_tolerance_deg", "", 1.0, 89.0)
+    grid = cfg["grid"]
+    from embodied_pet.bodies.grid.world import LAYOUTS
+
+    if grid["layout"] not in LAYOUTS:
+        raise ConfigError(f"grid.layout must be one of {sorted(LAYOUTS)}, got {grid['layout']!r}")
+    for key in ("hunger_per_move", "hunger_per_eating_tick", "play_per_idle_tick",
+                "play_per_playing_tick"):
+        _number(grid, key, "grid.", -1.0, 1.0)
+    for key in ("initial_hunger", "initial_play"):
+        _number(grid, key, "grid.", 0.0, 1.0)
+    return cfg
+
+
+def policies(cfg: dict[str, Any]) -> tuple[TriggerPolicy, TriggerPolicy]:
+    """The arbiter's policies from a validated configuration."""
+    arb = cfg["arbiter"]
+    hunger = TriggerPolicy("hunger", "hunger", on_above=arb["hunger_on"],
+                           off_at=arb["hunger_off"], yields_below=arb["hunger_yields_below"])
+    play = TriggerPolicy("play", "play", on_above=arb["play_on"], off_at=arb["play_off"],
+                         requires_below={"hunger": arb["play_requires_hunger_below"]})
+    return hunger, play

@@ -1,0 +1,80 @@
+"""The agent: needs, arbiter and processes driving one body, one tick at a time."""
+
+from __future__ import annotations
+
+from collections.abc import Generator, Sequence
+
+from embodied_pet.core.arbiter import Arbiter
+from embodied_pet.core.conditions import Tolerance
+from embodied_pet.core.executor import Executor
+from embodied_pet.core.primitives import Body
+from embodied_pet.core.process import Process
+from embodied_pet.core.trace import Event, Trace
+
+
+class Agent:
+    """Runs the active process's path on a body.
+
+    Each :meth:`tick`: read the needs, let the arbiter choose the process, resume that process
+    until it waits for the body, then advance the body one tick.
+
+    Args:
+        body: the body to drive.
+        processes: one process per arbiter policy.
+        arbiter: decides which process is active.
+        trace: receives every event.
+        tolerance: matching tolerances for conditions.
+    """
+
+    def __init__(self, body: Body, processes: Sequence[Process], arbiter: Arbiter,
+                 trace: Trace, tolerance: Tolerance | None = None) -> None:
+        by_name = {p.name: p for p in processes}
+        missing = [pol.process for pol in arbiter.policies if pol.process not in by_name]
+        if missing:
+            raise ValueError(f"arbiter policies name processes {missing} that were not given")
+        self.body = body
+        self.processes = by_name
+        self.arbiter = arbiter
+        self.trace = trace
+        self.executor = Executor(body, trace, tolerance)
+        self.need_names = tuple(dict.fromkeys(pol.need for pol in arbiter.policies))
+        for pol in arbiter.policies:
+            for need in pol.requires_below:
+                if need not in self.need_names:
+                    self.need_names += (need,)
+        self.tick_count = 0
+        self.path = ""
+        self._running: str | None = None
+        self._run: Generator[None, None, None] | None = None
+        trace.subscribe(self._log_adaptation)
+
+    def _log_adaptation(self, event: Event) -> None:
+        if event["kind"] == "adaptation" and event.get("process") in self.processes:
+            self.processes[event["process"]].adaptation_log.append(event)
+
+    def needs(self) -> dict[str, float]:
+        """Current need values."""
+        return {n: self.body.need(n) for n in self.need_names}
+
+    def tick(self) -> None:
+        """One agent tick; afterwards :attr:`path` is the step path that acted in it."""
+        self.trace.tick = self.tick_count
+        active = self.arbiter.update(self.needs())
+        if active != self._running:
+            if self._run is not None:
+                self._run.close()
+            self._running = active
+            self._run = self.processes[active].run(self.executor) if active else None
+            if active is None:
+                self.executor.start_process("")
+        if self._run is not None:
+            next(self._run)
+        self.path = self.executor.path()
+        self.body.tick()
+        self.tick_count += 1
+
+    def close(self) -> None:
+        """Stop the running process (its steps exit cleanly)."""
+        if self._run is not None:
+            self._run.close()
+            self._run = None

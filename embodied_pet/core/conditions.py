@@ -1,0 +1,118 @@
+"""Goals and anticipations: conditions ``source -> expected value``.
+
+A source is a primitive symbol (``"p1"``) or a need name (``"hunger"``). The expected value is an
+outcome (or a need level), :data:`ANYTHING` (the call is made for its outcome), :class:`Matches`
+(the outcome of another source becomes the expected value: the paper's Fig. 2 adaptation), or
+:data:`ASSIGNED` (an emerging goal that the parent assigns at run time).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Union
+
+from embodied_pet.core.outcomes import Amplitude, Outcome, Vector
+
+
+class _Marker:
+    __slots__ = ("name",)
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+
+    def __repr__(self) -> str:
+        return self.name
+
+    def __reduce__(self) -> str:
+        return self.name
+
+
+ANYTHING = _Marker("ANYTHING")
+"""Expected value that accepts every outcome."""
+
+ASSIGNED = _Marker("ASSIGNED")
+"""Expected value of an emerging goal: the parent step assigns it when it runs the step."""
+
+
+@dataclass(frozen=True, slots=True)
+class Matches:
+    """Expected value taken from the latest outcome of another source (``p8 matches p7``)."""
+
+    source: str
+
+    def __repr__(self) -> str:
+        return f"matches({self.source})"
+
+
+Expected = Union[Outcome, float, _Marker, Matches]
+
+
+@dataclass(frozen=True, slots=True)
+class Tolerance:
+    """How close an observed value must be to the expected one to match.
+
+    Attributes:
+        level: absolute tolerance for amplitudes and need levels.
+        heading_deg: largest angle between two vectors that still match.
+    """
+
+    level: float = 1e-9
+    heading_deg: float = 30.0
+
+    def __post_init__(self) -> None:
+        if not (0.0 < self.heading_deg < 90.0):
+            raise ValueError(
+                f"heading tolerance must be in (0, 90) degrees, got {self.heading_deg!r}"
+            )
+        if self.level < 0.0:
+            raise ValueError(f"level tolerance must be >= 0, got {self.level!r}")
+
+
+@dataclass(frozen=True, slots=True)
+class Condition:
+    """A pair *source -> expected value*, used for goals and anticipations."""
+
+    source: str
+    expected: Expected
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.source, str) or not self.source:
+            raise ValueError(f"a condition's source must be a non-empty name, got {self.source!r}")
+
+    def describe(self) -> str:
+        """Human-readable form, e.g. ``p1 is 0.5``."""
+        return f"{self.source} is {format_value(self.expected)}"
+
+    def assign(self, expected: Expected) -> Condition:
+        """A copy with another expected value (used to assign emerging goals)."""
+        return Condition(self.source, expected)
+
+
+def format_value(value: object) -> str:
+    """Short text for an outcome, level or marker, used in traces and trees."""
+    if isinstance(value, Vector):
+        return f"({value.x:.3g}, {value.y:.3g})"
+    if hasattr(value, "value") and hasattr(value, "kind"):
+        return f"{value.value}"  # type: ignore[attr-defined]
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return repr(value)
+
+
+def value_matches(expected: Expected, observed: object, tol: Tolerance) -> bool:
+    """Whether ``observed`` satisfies ``expected``. Markers must be resolved before calling."""
+    if expected is ANYTHING:
+        return True
+    if isinstance(expected, (_Marker, Matches)):
+        raise ValueError(f"expected value {expected!r} must be resolved before it is compared")
+    if isinstance(expected, Vector):
+        return isinstance(observed, Vector) and expected.angle_to(observed) <= math.radians(
+            tol.heading_deg
+        )
+    if isinstance(expected, Amplitude):
+        return isinstance(observed, Amplitude) and abs(observed.value - expected.value) <= tol.level
+    if isinstance(expected, (int, float)) and not isinstance(expected, bool):
+        level = observed.value if isinstance(observed, Amplitude) else observed
+        return isinstance(level, (int, float)) and abs(float(level) - expected) <= tol.level
+    return type(observed) is type(expected) and observed == expected

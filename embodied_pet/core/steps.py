@@ -1,0 +1,88 @@
+"""Steps: a goal, anticipations, and child steps; the building blocks of a process path.
+
+A step is a *definition*: it holds no run-time state, so one step object can serve every body and
+every process that uses it (the paper's reusability). What a run assigns or adapts (an emerging
+goal, a recomposed movement) lives in the executor's per-process memory, never in the step.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, MutableMapping, Sequence
+from typing import Any
+
+from embodied_pet.core.conditions import Condition
+
+
+class Step:
+    """A step of the paper's section II.C.
+
+    An anticipation whose source is the goal source of a child step is evaluated by running that
+    child step (``S0``'s anticipation ``p1 is 0.5`` runs ``S1``, whose goal is ``p1 is 0.5``);
+    every other anticipation calls its primitive or reads its need.
+
+    Args:
+        name: short name used in traces and step paths (``S2``).
+        goal: the completion condition; ``ASSIGNED`` as expected value makes it an emerging goal
+            that the parent assigns (``p8 matches p7``).
+        anticipations: conditions walked in order in every iteration.
+        children: child steps, each realising the anticipation with its goal's source.
+        max_conflicts: consecutive conflicting iterations tolerated before the step fails upward.
+        description: what the step is for, shown by :func:`render_tree`.
+    """
+
+    def __init__(
+        self,
+        name: str,
+        goal: Condition,
+        anticipations: Sequence[Condition] = (),
+        children: Sequence[Step] = (),
+        max_conflicts: int = 3,
+        description: str = "",
+    ) -> None:
+        if max_conflicts < 0:
+            raise ValueError(f"step {name}: max_conflicts must be >= 0, got {max_conflicts}")
+        self.name = name
+        self.goal = goal
+        self.anticipations = tuple(anticipations)
+        self.children = tuple(children)
+        self.max_conflicts = max_conflicts
+        self.description = description
+        self.child_for: dict[str, Step] = {}
+        for child in self.children:
+            if child.goal.source in self.child_for:
+                raise ValueError(
+                    f"step {name}: two children have goal source {child.goal.source!r}"
+                )
+            self.child_for[child.goal.source] = child
+        sources = {a.source for a in self.anticipations}
+        for child in self.children:
+            if child.goal.source not in sources:
+                raise ValueError(
+                    f"step {name}: child {child.name} realises {child.goal.source!r}, "
+                    f"which no anticipation names (anticipations: {sorted(sources)})"
+                )
+
+    def compose(self, goal: Condition, memory: MutableMapping[str, Any]) -> tuple[Condition, ...]:
+        """The anticipations for one iteration towards ``goal`` (a fixed composition by default).
+
+        Subclasses override this to compose the step from the goal (the movement step).
+        """
+        return self.anticipations
+
+    def adapt(
+        self, goal: Condition, failed: Condition, memory: MutableMapping[str, Any]
+    ) -> str | None:
+        """Adapt the composition after ``failed`` broke an anticipation; return what changed.
+
+        The default changes nothing and the step simply iterates again (a retry).
+        """
+        return None
+
+    def walk(self) -> Iterator[Step]:
+        """This step and all its descendants, depth first."""
+        yield self
+        for child in self.children:
+            yield from child.walk()
+
+    def __repr__(self) -> str:
+        return f"Step({self.name}: goal {self.goal.describe()})"

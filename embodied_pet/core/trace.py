@@ -1,0 +1,75 @@
+"""Trace events: what the agent decided and why, tick by tick (the framework's explainability).
+
+Every event is a flat JSON object with at least ``tick`` and ``kind``. Kinds and their fields:
+
+=====================  ==========================================================================
+kind                   fields
+=====================  ==========================================================================
+``threshold``          need, threshold, direction (``up``/``down``), value
+``process_on``         process, need, value
+``process_off``        process, need, value, reason (``satisfied``/``preempted``/``yielded``)
+``step_entered``       process, path, step, goal
+``step_done``          process, path, step, goal, iterations, conflicts
+``step_failed``        process, path, step, goal, conflicts
+``anticipation``       process, path, step, source, expected, observed, matched
+``conflict``           process, path, step, source, expected, observed
+``adaptation``         process, path, step, action, detail (``assign_goal``, ``recompose``,
+                       ``retry``, ``replan``)
+=====================  ==========================================================================
+
+``path`` is the active step path, e.g. ``hunger/S0/S1/S2/S3``. Values are JSON numbers, lists (a
+vector's x, y) or strings (``ANYTHING``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+Event = dict[str, Any]
+
+EVENT_KINDS = (
+    "threshold",
+    "process_on",
+    "process_off",
+    "step_entered",
+    "step_done",
+    "step_failed",
+    "anticipation",
+    "conflict",
+    "adaptation",
+)
+
+
+class Trace:
+    """Collects trace events; listeners see each event as it is emitted.
+
+    Args:
+        enabled: when False, :meth:`emit` is never called by the core (it checks ``enabled``),
+            so a run without recording pays nothing for the trace.
+        detail: when False, the chatty ``anticipation`` and ``step_entered`` events are dropped.
+    """
+
+    def __init__(self, enabled: bool = True, detail: bool = True) -> None:
+        self.enabled = enabled
+        self.detail = detail
+        self.events: list[Event] = []
+        self._listeners: list[Callable[[Event], None]] = []
+        self.tick = 0
+
+    def subscribe(self, listener: Callable[[Event], None]) -> None:
+        """Call ``listener(event)`` for every event from now on."""
+        self._listeners.append(listener)
+
+    def emit(self, kind: str, **fields: Any) -> None:
+        """Record one event at the current tick."""
+        if not self.detail and kind in ("anticipation", "step_entered"):
+            return
+        event: Event = {"tick": self.tick, "kind": kind, **fields}
+        self.events.append(event)
+        for listener in self._listeners:
+            listener(event)
+
+    def of_kind(self, kind: str) -> list[Event]:
+        """All events of one kind, in order."""
+        return [e for e in self.events if e["kind"] == kind]

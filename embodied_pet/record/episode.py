@@ -1,0 +1,99 @@
+"""The episode table (one row per tick) and the run folder, whose files appear only when complete."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import shutil
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+BASE_COLUMNS = (
+    "tick", "time", "hunger", "play", "hunger_active", "play_active",
+    "x", "y", "heading_x", "heading_y", "activity", "step",
+)
+
+
+def _cell(value: Any) -> str:
+    if isinstance(value, bool):
+        return "1" if value else "0"
+    if isinstance(value, float):
+        return f"{value:.6f}"
+    return str(value)
+
+
+class EpisodeTable:
+    """Rows of an episode, kept in memory and written as CSV at the end.
+
+    Args:
+        extra_columns: body-specific columns after the base ones (``ball_x``, ``soc``...).
+    """
+
+    def __init__(self, extra_columns: Sequence[str] = ()) -> None:
+        self.columns = BASE_COLUMNS + tuple(extra_columns)
+        self.rows: list[tuple[Any, ...]] = []
+
+    def append(self, row: tuple[Any, ...]) -> None:
+        self.rows.append(row)
+
+    def column(self, name: str) -> list[Any]:
+        """All values of one column."""
+        i = self.columns.index(name)
+        return [r[i] for r in self.rows]
+
+    def to_csv(self) -> str:
+        buf = io.StringIO()
+        writer = csv.writer(buf, lineterminator="\n")
+        writer.writerow(self.columns)
+        for row in self.rows:
+            writer.writerow([_cell(v) for v in row])
+        return buf.getvalue()
+
+
+class RunFolder:
+    """Builds a run's files in a hidden temporary folder beside ``path``, then moves them in.
+
+    Use as a context manager: on an exception nothing reaches ``path`` and the temporary folder
+    is removed; on success each file is renamed into ``path`` (created if missing).
+    """
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        self.tmp: Path | None = None
+
+    def __enter__(self) -> RunFolder:
+        parent = self.path.parent
+        parent.mkdir(parents=True, exist_ok=True)
+        self.tmp = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=parent))
+        return self
+
+    def file(self, name: str) -> Path:
+        """Path of a file in the temporary folder (where writers put it)."""
+        assert self.tmp is not None, "use RunFolder as a context manager"
+        return self.tmp / name
+
+    def write_text(self, name: str, text: str) -> Path:
+        path = self.file(name)
+        path.write_text(text)
+        return path
+
+    def write_json(self, name: str, data: Any) -> Path:
+        return self.write_text(name, json.dumps(data, indent=2, sort_keys=True) + "\n")
+
+    def write_jsonl(self, name: str, records: Sequence[dict[str, Any]]) -> Path:
+        return self.write_text(name, "".join(json.dumps(r) + "\n" for r in records))
+
+    def __exit__(self, exc_type: object, exc: object, tb: object) -> None:
+        assert self.tmp is not None
+        try:
+            if exc_type is None:
+                self.path.mkdir(parents=True, exist_ok=True)
+                for item in sorted(self.tmp.iterdir()):
+                    if item.is_file():
+                        os.replace(item, self.path / item.name)
+        finally:
+            shutil.rmtree(self.tmp, ignore_errors=True)

@@ -1,0 +1,80 @@
+"""The paper's figures: Fig. 4 (needs and process triggers over time), Fig. 5 (occurrence map)."""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from embodied_pet.record.episode import EpisodeTable  # noqa: E402
+
+EAT_COLOUR = "#7b2cbf"
+PLAY_COLOUR = "#d62828"
+
+
+def fig4_needs(table: EpisodeTable, thresholds: dict[str, Sequence[float]], path: Path,
+               title: str = "") -> None:
+    """Need levels (top) and the trigger state of each process (middle, bottom)."""
+    t = table.column("tick")
+    fig, axes = plt.subplots(3, 1, figsize=(10, 6), sharex=True,
+                             gridspec_kw={"height_ratios": [3, 1, 1]})
+    ax = axes[0]
+    for need, colour in (("hunger", EAT_COLOUR), ("play", PLAY_COLOUR)):
+        ax.plot(t, table.column(need), color=colour, lw=1.2, label=need)
+        for level in thresholds.get(need, ()):
+            ax.axhline(level, color=colour, lw=0.6, ls="--", alpha=0.6)
+    ax.set_ylim(-0.02, 1.02)
+    ax.set_ylabel("need")
+    ax.legend(loc="upper right", ncols=2, fontsize=8)
+    ax.set_title(title or "Needs and process triggers")
+    for ax, name, colour in ((axes[1], "hunger", EAT_COLOUR), (axes[2], "play", PLAY_COLOUR)):
+        ax.step(t, [int(v) for v in table.column(f"{name}_active")], where="post", color=colour)
+        ax.set_ylim(-0.2, 1.2)
+        ax.set_yticks([0, 1])
+        ax.set_ylabel(f"{'eat' if name == 'hunger' else 'play'}\ntrigger")
+    axes[-1].set_xlabel("tick")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def fig5_occurrences(table: EpisodeTable, food: Sequence[tuple[float, float]],
+                     extent: tuple[float, float, float, float], cell: float, path: Path,
+                     walls: Sequence[tuple[float, float, float, float]] = (),
+                     title: str = "") -> None:
+    """Where the agent ate (purple) and played (red): circle area grows with the count at a cell.
+
+    Transit (moving, idle) is left out. ``extent`` is (xmin, xmax, ymin, ymax); ``walls`` are
+    rectangles (x, y, width, height) drawn in grey; ``cell`` bins positions.
+    """
+    xs, ys, acts = table.column("x"), table.column("y"), table.column("activity")
+    counts: dict[str, Counter[tuple[float, float]]] = {"eating": Counter(), "playing": Counter()}
+    for x, y, a in zip(xs, ys, acts):
+        if a in counts:
+            counts[a][(round(x / cell) * cell, round(y / cell) * cell)] += 1
+    fig, ax = plt.subplots(figsize=(6.5, 6.5 * (extent[3] - extent[2]) / (extent[1] - extent[0])))
+    for (wx, wy, ww, wh) in walls:
+        ax.add_patch(plt.Rectangle((wx, wy), ww, wh, color="0.6"))
+    biggest = max([c for cnt in counts.values() for c in cnt.values()] or [1])
+    for activity, colour in (("eating", EAT_COLOUR), ("playing", PLAY_COLOUR)):
+        cnt = counts[activity]
+        if cnt:
+            px, py = zip(*cnt)
+            sizes = [600.0 * c / biggest for c in cnt.values()]
+            ax.scatter(px, py, s=sizes, color=colour, alpha=0.45, edgecolors="none",
+                       label=f"{activity} ({sum(cnt.values())} ticks)")
+    fx, fy = zip(*food)
+    ax.scatter(fx, fy, marker="x", color="black", s=60, label="food")
+    ax.set_xlim(extent[0], extent[1])
+    ax.set_ylim(extent[2], extent[3])
+    ax.set_aspect("equal")
+    ax.legend(loc="upper right", fontsize=8)
+    ax.set_title(title or "Occurrences of eating and playing")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,133 @@
+"""Runs one episode of the agent on a body and writes the run folder (DESIGN section 6)."""
+
+from __future__ import annotations
+
+import platform
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Protocol
+
+from embodied_pet import config as config_mod
+from embodied_pet.bodies.factory import make_body
+from embodied_pet.core.agent import Agent
+from embodied_pet.core.arbiter import Arbiter
+from embodied_pet.core.conditions import Tolerance
+from embodied_pet.core.trace import Trace
+from embodied_pet.record.episode import EpisodeTable, RunFolder
+from embodied_pet.skills import pet
+
+
+class Recorder(Protocol):
+    """Something that watches an episode: video, rerun. Files go into the run folder."""
+
+    def start(self, episode: Episode, folder: RunFolder) -> None: ...
+    def on_tick(self, episode: Episode) -> None: ...
+    def finish(self, episode: Episode) -> None: ...
+    def abort(self) -> None: ...
+
+
+@dataclass
+class Episode:
+    """Everything one run is made of."""
+
+    config: dict[str, Any]
+    body: Any
+    agent: Agent
+    trace: Trace
+    table: EpisodeTable
+    summary: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def thresholds(self) -> dict[str, list[float]]:
+        """Threshold levels per need, for figures and overlays."""
+        out: dict[str, list[float]] = {}
+        for need, level in self.agent.arbiter.thresholds:
+            out.setdefault(need, []).append(level)
+        return out
+
+
+def build(cfg: dict[str, Any], record_trace: bool = True) -> Episode:
+    """Body, agent and trace for a validated configuration."""
+    body = make_body(cfg)
+    trace = Trace(enabled=record_trace, detail=cfg["trace_detail"])
+    arbiter = Arbiter(config_mod.policies(cfg), trace)
+    agent = Agent(body, pet.processes(), arbiter, trace,
+                  Tolerance(heading_deg=cfg["heading_tolerance_deg"]))
+    return Episode(cfg, body, agent, trace, EpisodeTable(body.extra_columns))
+
+
+def step(ep: Episode) -> None:
+    """One tick of the agent, recorded as a row of the episode table."""
+    agent, body = ep.agent, ep.body
+    t = agent.tick_count
+    agent.tick()
+    x, y, hx, hy = body.pose()
+    active = agent.arbiter.active_process
+    ep.table.append((t, body.time, body.need("hunger"), body.need("play"), active == "hunger",
+                     active == "play", x, y, hx, hy, body.activity, agent.path, *body.extras()))
+
+
+def run(cfg: dict[str, Any], out: str | Path, recorders: Sequence[Recorder] = (),
+        progress: Callable[[int], None] | None = None) -> Episode:
+    """Run an episode and write its folder; nothing reaches ``out`` if anything fails.
+
+    Args:
+        cfg: a validated configuration.
+        out: the run folder.
+        recorders: video or rerun writers that also watch the episode.
+        progress: called with the number of ticks done after each tick.
+    """
+    ep = build(cfg)
+    started: list[Recorder] = []
+    try:
+        with RunFolder(out) as folder:
+            for rec in recorders:
+                rec.start(ep, folder)
+                started.append(rec)
+            for i in range(cfg["ticks"]):
+                step(ep)
+                for rec in recorders:
+                    rec.on_tick(ep)
+                if progress is not None:
+                    progress(i + 1)
+            ep.agent.close()
+            for rec in recorders:
+                rec.finish(ep)
+            write_artifacts(ep, folder)
+    except BaseException:
+        for rec in started:
+            rec.abort()
+        raise
+    finally:
+        close = getattr(ep.body, "close", None)
+        if close is not None:
+            close()
+    return ep
+
+
+def write_artifacts(ep: Episode, folder: RunFolder) -> None:
+    """episode.csv, trace.jsonl, config.json, the figures, and what the body adds (model.xml)."""
+    from embodied_pet.record.figures import fig4_needs, fig5_occurrences
+
+    folder.write_text("episode.csv", ep.table.to_csv())
+    folder.write_jsonl("trace.jsonl", ep.trace.events)
+    folder.write_json("config.json", resolved_config(ep))
+    body_name = ep.config["body"]
+    fig4_needs(ep.table, ep.thresholds, folder.file("fig4_needs.png"),
+               title=f"Needs and process triggers ({body_name} pet, seed {ep.config['seed']})")
+    geo = ep.body.figure_geometry()
+    fig5_occurrences(ep.table, geo["food"], geo["extent"], geo["cell"],
+                     folder.file("fig5_occurrences.png"), walls=geo["walls"],
+                     title=f"Occurrences of eating and playing ({body_name} pet)")
+    write_extra = getattr(ep.body, "write_artifacts", None)
+    if write_extra is not None:
+        write_extra(folder)
+
+
+def resolved_config(ep: Episode) -> dict[str, Any]:
+    """The configuration as run, with the room and the software versions."""
+    from embodied_pet import __version__
+
+    return {"config": ep.config, "seed": ep.config["seed"], "room": ep.body.describe(),
+            "versions": {"embodied_pet": __version__, "python": platform.python_version()}}
