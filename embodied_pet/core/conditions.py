@@ -9,7 +9,7 @@ outcome (or a need level), :data:`ANYTHING` (the call is made for its outcome), 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Union
 
 from embodied_pet.core.outcomes import Amplitude, Outcome, Vector
@@ -59,8 +59,10 @@ class Tolerance:
 
     level: float = 1e-9
     heading_deg: float = 30.0
+    cos_heading: float = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "cos_heading", math.cos(math.radians(self.heading_deg)))
         if not (0.0 < self.heading_deg < 90.0):
             raise ValueError(
                 f"heading tolerance must be in (0, 90) degrees, got {self.heading_deg!r}"
@@ -102,17 +104,20 @@ def format_value(value: object) -> str:
 
 def value_matches(expected: Expected, observed: object, tol: Tolerance) -> bool:
     """Whether ``observed`` satisfies ``expected``. Markers must be resolved before calling."""
+    kind = type(expected)
+    if kind is Vector:
+        if type(observed) is not Vector:
+            return False
+        ex, ob = expected, observed
+        n = math.hypot(ex.x, ex.y) * math.hypot(ob.x, ob.y)  # type: ignore[union-attr]
+        return n > 0.0 and (ex.x * ob.x + ex.y * ob.y) >= n * tol.cos_heading  # type: ignore[union-attr]
+    if kind is Amplitude:
+        return type(observed) is Amplitude and abs(observed.value - expected.value) <= tol.level  # type: ignore[union-attr]
     if expected is ANYTHING:
         return True
-    if isinstance(expected, (_Marker, Matches)):
+    if kind is float or kind is int:
+        level = observed.value if type(observed) is Amplitude else observed  # type: ignore[union-attr]
+        return isinstance(level, (int, float)) and abs(float(level) - expected) <= tol.level  # type: ignore[arg-type]
+    if kind is _Marker or kind is Matches:
         raise ValueError(f"expected value {expected!r} must be resolved before it is compared")
-    if isinstance(expected, Vector):
-        return isinstance(observed, Vector) and expected.angle_to(observed) <= math.radians(
-            tol.heading_deg
-        )
-    if isinstance(expected, Amplitude):
-        return isinstance(observed, Amplitude) and abs(observed.value - expected.value) <= tol.level
-    if isinstance(expected, (int, float)) and not isinstance(expected, bool):
-        level = observed.value if isinstance(observed, Amplitude) else observed
-        return isinstance(level, (int, float)) and abs(float(level) - expected) <= tol.level
-    return type(observed) is type(expected) and observed == expected
+    return type(observed) is kind and observed == expected

@@ -25,6 +25,7 @@ AXIS_PRIMITIVES = {(1, 0): "p3", (-1, 0): "p4", (0, 1): "p5", (0, -1): "p6"}
 PRIMITIVE_AXES = {s: a for a, s in AXIS_PRIMITIVES.items()}
 _DEAD_ZONE = math.sin(math.radians(22.5))
 _SUCCESS = Result(1)
+_MOVES = {s: Condition(s, _SUCCESS) for s in AXIS_PRIMITIVES.values()}
 
 
 def axis_signs(target: Vector) -> tuple[int, int]:
@@ -52,7 +53,7 @@ class MovementStep(Step):
         super().__init__(
             name,
             goal=Condition("p8", ASSIGNED),
-            anticipations=tuple(Condition(s, _SUCCESS) for s in ("p3", "p4", "p5", "p6")),
+            anticipations=tuple(_MOVES.values()),
             max_conflicts=max_conflicts,
             description="movement step: p3/p4 for the target's x sign, p5/p6 for its y sign",
         )
@@ -67,11 +68,14 @@ class MovementStep(Step):
         sx, sy = axis_signs(target)
         symbols = [AXIS_PRIMITIVES[a] for a in ((sx, 0), (0, sy)) if a != (0, 0)]
         detours: dict[str, list[Any]] = memory.setdefault("detours", {})
+        if not detours:
+            return tuple(_MOVES[s] for s in symbols)
         composed: list[str] = []
         for symbol in symbols:
             detour = detours.get(symbol)
             if detour is None:
-                composed.append(symbol)
+                if symbol not in composed:
+                    composed.append(symbol)
                 continue
             substitute, left = detour
             if left <= 1:
@@ -82,7 +86,7 @@ class MovementStep(Step):
                 composed.append(substitute)
         if not composed:  # every axis dropped: keep the first, it is tried again
             composed = symbols[:1]
-        return tuple(Condition(s, _SUCCESS) for s in composed)
+        return tuple(_MOVES[s] for s in composed)
 
     def adapt(self, goal: Condition, failed: Condition, memory: MutableMapping[str, Any]) -> str:
         target = goal.expected

@@ -12,7 +12,7 @@ import random
 from dataclasses import dataclass
 from typing import Any
 
-from embodied_pet.bodies.grid.world import NEIGHBOURS, Cell, GridLayout, GridWorld
+from embodied_pet.bodies.grid.world import Cell, GridLayout, GridWorld
 from embodied_pet.core.needs import Need
 from embodied_pet.core.outcomes import Amplitude, Result, Vector, change_of
 from embodied_pet.core.primitives import Primitive, bind
@@ -20,6 +20,7 @@ from embodied_pet.skills.pet import PRIMITIVES
 
 _AXIS = {"p3": (1, 0), "p4": (-1, 0), "p5": (0, 1), "p6": (0, -1)}
 _RESULTS = (Result(0), Result(1))
+_VECTORS = {(dx, dy): Vector(dx, dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)}
 
 
 @dataclass(frozen=True)
@@ -66,12 +67,12 @@ class GridBody:
         self.activity = "idle"
         self._command = [0, 0]
         self._results = {s: _RESULTS[1] for s in _AXIS}
-        self._p1 = self._food_smell()
+        self._p1 = Amplitude(self._food_smell())
         self._p2 = change_of(0.0)
         self._cache: dict[str, Any] = {}
         functions = {
-            "p1": lambda: Amplitude(self._p1), "p2": lambda: self._p2,
-            "p7": self._food_direction, "p8": lambda: Vector(*self.heading),
+            "p1": lambda: self._p1, "p2": lambda: self._p2,
+            "p7": self._food_direction, "p8": lambda: _VECTORS[self.heading],
             "p9": self._toy_direction,
             **{s: (lambda s=s: self._results[s]) for s in _AXIS},
         }
@@ -101,20 +102,18 @@ class GridBody:
                                   else rates.play_per_idle_tick)
         if playing:
             self._hop_toy()
-        self.activity = ("eating" if eating else "playing" if playing
+        self.activity = ("playing" if playing else "eating" if eating
                          else "moving" if moved else "idle")
         p1 = self._food_smell()
-        self._p2 = change_of(p1 - self._p1)
-        self._p1 = p1
+        self._p2 = change_of(p1 - self._p1.value)
+        self._p1 = Amplitude(p1)
         self._cache.clear()
         self.tick_count += 1
 
     # -- state ------------------------------------------------------------------------------
     def next_to_food(self) -> bool:
         """Whether a food cell is among the agent's 8 neighbours."""
-        x, y = self.cell
-        food = self.world.food_set
-        return any((x + dx, y + dy) in food for dx, dy in NEIGHBOURS)
+        return self.cell in self.world.food_adjacent
 
     extra_columns: tuple[str, ...] = ()
 
@@ -142,8 +141,11 @@ class GridBody:
 
     # -- internals --------------------------------------------------------------------------
     def _initiate(self, axis: Cell) -> None:
-        self._command[0] += axis[0]
-        self._command[1] += axis[1]
+        """Add an axis to this tick's movement (initiating an axis twice moves one cell)."""
+        if axis[0]:
+            self._command[0] = axis[0]
+        if axis[1]:
+            self._command[1] = axis[1]
 
     def _move(self) -> bool:
         dx, dy = self._command
@@ -169,8 +171,7 @@ class GridBody:
         return True
 
     def _hop_toy(self) -> None:
-        x, y = self.toy
-        options = [(x + dx, y + dy) for dx, dy in NEIGHBOURS if self.world.passable((x + dx, y + dy))]
+        options = self.world.free_neighbours[self.toy]
         if options:
             self.toy = options[self.rng.randrange(len(options))]
 
@@ -184,17 +185,17 @@ class GridBody:
     def _food_direction(self) -> Vector:
         v = self._cache.get("p7")
         if v is None:
-            v = self._cache["p7"] = Vector(*self.world.strongest_neighbour(
-                self.world.food_distance, self.cell))
+            v = self._cache["p7"] = _VECTORS[self.world.strongest_neighbour(
+                self.world.food_distance, self.cell)]
         return v
 
     def _toy_direction(self) -> Vector:
         v = self._cache.get("p9")
         if v is None:
             if self.cell == self.toy:
-                v = Vector(*self.heading)
+                v = _VECTORS[self.heading]
             else:
-                v = Vector(*self.world.strongest_neighbour(
-                    self.world.toy_distance(self.toy), self.cell))
+                v = _VECTORS[self.world.strongest_neighbour(
+                    self.world.toy_distance(self.toy), self.cell)]
             self._cache["p9"] = v
         return v

@@ -90,6 +90,14 @@ class GridWorld:
         d = np.arange(longest, dtype=float)
         self.smell_table = np.where(d <= 1, 0.5, 0.5 * lay.smell_decay ** np.maximum(d - 1, 0))
         self._toy_cache: dict[Cell, np.ndarray] = {}
+        self._direction_cache: dict[tuple[int, Cell], Cell] = {}
+        self.free_neighbours: dict[Cell, tuple[Cell, ...]] = {
+            (x, y): tuple((x + dx, y + dy) for dx, dy in NEIGHBOURS
+                          if self.passable((x + dx, y + dy)))
+            for x in range(lay.width) for y in range(lay.height)
+        }
+        self.food_adjacent = frozenset(
+            (fx + dx, fy + dy) for fx, fy in lay.food for dx, dy in NEIGHBOURS)
 
     def passable(self, cell: Cell) -> bool:
         """Whether the agent may stand on ``cell``."""
@@ -131,6 +139,13 @@ class GridWorld:
 
     def strongest_neighbour(self, distance: np.ndarray, cell: Cell) -> Cell:
         """Offset to the neighbour with the strongest smell (the first of NEIGHBOURS on ties)."""
+        key = (id(distance), cell)  # fields live as long as the world (food, cached toy cells)
+        found = self._direction_cache.get(key)
+        if found is None:
+            found = self._direction_cache[key] = self._strongest(distance, cell)
+        return found
+
+    def _strongest(self, distance: np.ndarray, cell: Cell) -> Cell:
         x, y = cell
         best, best_d = (0, 0), UNREACHABLE
         lay = self.layout

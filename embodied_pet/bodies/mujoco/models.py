@@ -1,0 +1,260 @@
+"""Where the pet's MJCF models live, and room variants composed from them with dm_control.mjcf.
+
+The XML files (`pet.xml`, `room.xml`, `scene.xml`) ship as package data in `embodied_pet/models`.
+`build_scene` loads `scene.xml` and adapts the room to a `RoomSpec`: room size (floor and walls),
+food docks, interior obstacles, the ball, the pet's start pose and the overview camera.
+"""
+
+from __future__ import annotations
+
+import importlib.resources
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+# mujoco and dm_control pick their GL backend on import, GLFW first; this project is headless.
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+from dm_control import mjcf
+
+MODELS_ENV = "EMBODIED_PET_MODELS"
+"""Environment variable that, when set, names a folder to use instead of the packaged models."""
+
+DOCK_RADIUS = 0.3
+"""Radius of a dock's charging zone in m (the `dock_N_zone` site in room.xml)."""
+
+WALL_HEIGHT = 0.25
+WALL_THICKNESS = 0.05
+BALL_RADIUS = 0.08
+PET_REST_HEIGHT = 0.04
+"""Height of the pet's body frame (the axle centre) above the floor when resting, in m."""
+
+OVERVIEW_ELEVATION = math.radians(55.0)
+"""Angle below the horizon at which the overview camera looks at the room centre."""
+
+
+def model_dir() -> Path:
+    """Returns the folder that holds pet.xml, room.xml and scene.xml.
+
+    Looks in `$EMBODIED_PET_MODELS` (if set), then in the installed package's `models` folder.
+
+    Raises:
+        FileNotFoundError: if no candidate folder holds scene.xml; the message names every path
+            tried.
+    """
+    candidates: list[Path] = []
+    if os.environ.get(MODELS_ENV):
+        candidates.append(Path(os.environ[MODELS_ENV]))
+    try:
+        candidates.append(Path(str(importlib.resources.files("embodied_pet") / "models")))
+    except (ModuleNotFoundError, TypeError):  # pragma: no cover - only for broken installs
+        pass
+    candidates.append(Path(__file__).resolve().parents[2] / "models")
+    for folder in candidates:
+        if (folder / "scene.xml").is_file():
+            return folder
+    tried = ", ".join(str(c / "scene.xml") for c in candidates)
+    raise FileNotFoundError(f"MJCF models not found; tried: {tried}")
+
+
+def _check_inside(what: str, xy: tuple[float, float], half: tuple[float, float],
+                  margin: float, size: tuple[float, float]) -> None:
+    lim_x, lim_y = half[0] - margin, half[1] - margin
+    if not (abs(xy[0]) <= lim_x and abs(xy[1]) <= lim_y):
+        raise ValueError(
+            f"{what} at ({xy[0]:g}, {xy[1]:g}) is outside the {size[0]:g} x {size[1]:g} m room: "
+            f"x must lie in [{-lim_x:g}, {lim_x:g}] and y in [{-lim_y:g}, {lim_y:g}]"
+            + (f" ({margin:g} m from the walls)" if margin else ""))
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A box standing on the floor inside the room.
+
+    Attributes:
+        center: (x, y) of the box centre in m.
+        half_size: (hx, hy) half extents along x and y in m, both > 0.
+        height: full height in m, > 0.
+    """
+
+    center: tuple[float, float]
+    half_size: tuple[float, float]
+    height: float = 0.25
+
+    def __post_init__(self) -> None:
+        if min(self.half_size) <= 0:
+            raise ValueError(f"obstacle half_size {self.half_size} must be > 0 along x and y")
+        if self.height <= 0:
+            raise ValueError(f"obstacle height {self.height:g} must be > 0")
+
+
+@dataclass(frozen=True)
+class RoomSpec:
+    """What a room looks like: its size, docks, obstacles, ball and where the pet starts.
+
+    Attributes:
+        size: (width along x, depth along y) in m, both > 0.
+        docks: (x, y) of each food dock; at least one, each charging zone inside the room.
+        obstacles: interior boxes.
+        ball: (x, y) of the ball at the start.
+        pet_start: (x, y, heading) of the pet at the start; heading in rad, 0 faces +x.
+    """
+
+    size: tuple[float, float] = (4.0, 4.0)
+    docks: tuple[tuple[float, float], ...] = ((-1.3, -1.5), (1.3, -1.5))
+    obstacles: tuple[Obstacle, ...] = ()
+    ball: tuple[float, float] = (0.0, 1.0)
+    pet_start: tuple[float, float, float] = field(default=(0.0, 0.0, 0.0))
+
+    def __post_init__(self) -> None:
+        if len(self.size) != 2 or min(self.size) <= 0:
+            raise ValueError(f"room size {self.size} must be two lengths > 0 (m)")
+        if not self.docks:
+            raise ValueError("a room needs at least one dock; got docks=()")
+        half = (self.size[0] / 2, self.size[1] / 2)
+        for i, dock in enumerate(self.docks):
+            _check_inside(f"dock {i}", dock, half, DOCK_RADIUS, self.size)
+        for i, obstacle in enumerate(self.obstacles):
+            _check_inside(f"obstacle {i}", obstacle.center, half, 0.0, self.size)
+        _check_inside("ball", self.ball, half, BALL_RADIUS, self.size)
+        _check_inside("pet start", self.pet_start[:2], half, 0.12, self.size)
+
+
+ROOM_VARIANTS: dict[str, RoomSpec] = {
+    "default": RoomSpec(),
+    # A wall-like obstacle across the straight line from the start to the nearest dock (dock 0);
+    # the way around is east of it (the gap to the west wall is 0.1 m, too narrow for the pet).
+    "blocked": RoomSpec(
+        obstacles=(Obstacle(center=(-1.3, -0.6), half_size=(0.6, 0.05)),),
+        pet_start=(-1.3, 0.3, -math.pi / 2),
+    ),
+    "three_docks": RoomSpec(docks=((-1.3, -1.5), (1.3, -1.5), (1.4, 1.3))),
+    "small": RoomSpec(size=(3.0, 3.0), docks=((-0.9, -0.9), (0.9, -0.9)), ball=(0.0, 0.7)),
+}
+
+
+def room_variant(name: str) -> RoomSpec:
+    """Returns the named room variant.
+
+    Raises:
+        ValueError: for an unknown name; the message lists the valid names.
+    """
+    try:
+        return ROOM_VARIANTS[name]
+    except KeyError:
+        raise ValueError(
+            f"unknown room variant {name!r}; valid: {', '.join(sorted(ROOM_VARIANTS))}") from None
+
+
+def _add_dock(root: mjcf.RootElement, template: mjcf.Element, index: int) -> mjcf.Element:
+    """Adds dock `index` with the same structure as `template` (dock_0)."""
+    old, new = template.name, f"dock_{index}"
+    body = root.worldbody.add("body", name=new, childclass=template.childclass)
+    for child in template.all_children():
+        attrs = child.get_attributes()
+        if "name" in attrs:
+            attrs["name"] = attrs["name"].replace(old, new, 1)
+        if "dclass" in attrs and not isinstance(attrs["dclass"], str):
+            attrs["dclass"] = attrs["dclass"].dclass
+        body.add(child.tag, **attrs)
+    return body
+
+
+def _overview_pose(size: tuple[float, float], fovy_deg: float,
+                   aspect: float = 4 / 3) -> tuple[np.ndarray, np.ndarray]:
+    """Position and xyaxes of a camera south of the room that sees all of it.
+
+    The camera looks at the room centre from `OVERVIEW_ELEVATION` below the horizon; its distance
+    is the smallest at which every wall corner fits in the view at `aspect` (width / height).
+    """
+    e = OVERVIEW_ELEVATION
+    look = np.array([0.0, math.cos(e), -math.sin(e)])
+    x_axis = np.array([1.0, 0.0, 0.0])
+    y_axis = np.array([0.0, math.sin(e), math.cos(e)])
+    hx, hy = size[0] / 2 + WALL_THICKNESS, size[1] / 2 + WALL_THICKNESS
+    corners = np.array([(sx * hx, sy * hy, z) for sx in (-1, 1) for sy in (-1, 1)
+                        for z in (0.0, WALL_HEIGHT)])
+    tan_v = math.tan(math.radians(fovy_deg) / 2) * 0.95
+    tan_h = tan_v * aspect
+
+    def fits(dist: float) -> bool:
+        rel = corners - (-dist * look)
+        depth = rel @ look
+        return bool(np.all(depth > 0) and np.all(np.abs(rel @ x_axis) <= tan_h * depth)
+                    and np.all(np.abs(rel @ y_axis) <= tan_v * depth))
+
+    lo, hi = 0.1, 100.0
+    for _ in range(50):
+        mid = (lo + hi) / 2
+        lo, hi = (lo, mid) if fits(mid) else (mid, hi)
+    return -hi * look, np.concatenate([x_axis, y_axis])
+
+
+def build_scene(spec: RoomSpec | None = None) -> mjcf.RootElement:
+    """Loads scene.xml and adapts it to `spec`.
+
+    Resizes the floor and moves the walls to `spec.size`, places the docks (adding ones shaped like
+    dock_0 or removing extras), adds obstacles as geoms `obstacle_0`, `obstacle_1`, ... (class
+    `wall`), places the ball and the pet, and aims the overview camera at the whole room.
+
+    Args:
+        spec: the room; the default room when None.
+
+    Returns:
+        The MJCF root, ready for `PetPhysics.from_mjcf_model` or `to_xml_string`.
+    """
+    spec = spec or RoomSpec()
+    root = mjcf.from_path(str(model_dir() / "scene.xml"))
+    hx, hy = spec.size[0] / 2, spec.size[1] / 2
+    t, h = WALL_THICKNESS / 2, WALL_HEIGHT / 2
+
+    root.find("geom", "floor").size = [hx + 1.0, hy + 1.0, 0.05]
+    walls = {
+        "wall_north": ((0.0, hy + t, h), (hx + 2 * t, t, h)),
+        "wall_south": ((0.0, -hy - t, h), (hx + 2 * t, t, h)),
+        "wall_east": ((hx + t, 0.0, h), (t, hy + 2 * t, h)),
+        "wall_west": ((-hx - t, 0.0, h), (t, hy + 2 * t, h)),
+    }
+    for name, (pos, size) in walls.items():
+        wall = root.find("geom", name)
+        wall.pos, wall.size = list(pos), list(size)
+
+    template = root.find("body", "dock_0")
+    index = 0
+    while (body := root.find("body", f"dock_{index}")) is not None:
+        if index >= len(spec.docks):
+            body.remove()
+        index += 1
+    for i, (x, y) in enumerate(spec.docks):
+        body = root.find("body", f"dock_{i}")
+        if body is None:
+            body = _add_dock(root, template, i)
+        body.pos = [x, y, 0.0]
+
+    for i, obstacle in enumerate(spec.obstacles):
+        (cx, cy), (ox, oy) = obstacle.center, obstacle.half_size
+        root.worldbody.add(
+            "geom", name=f"obstacle_{i}", dclass="wall", type="box",
+            pos=[cx, cy, obstacle.height / 2], size=[ox, oy, obstacle.height / 2],
+            rgba=[0.45, 0.4, 0.55, 1.0])
+
+    root.find("body", "ball").pos = [spec.ball[0], spec.ball[1], BALL_RADIUS]
+    x, y, heading = spec.pet_start
+    pet = root.find("body", "pet")
+    pet.pos = [x, y, PET_REST_HEIGHT]
+    pet.quat = [math.cos(heading / 2), 0.0, 0.0, math.sin(heading / 2)]
+
+    camera = root.find("camera", "overview")
+    camera.pos, camera.xyaxes = _overview_pose(spec.size, camera.fovy or 45.0)
+    return root
+
+
+def scene_xml(spec: RoomSpec | None = None) -> str:
+    """Returns the complete MJCF of the scene for `spec`, loadable by `MjModel.from_xml_string`.
+
+    All textures are builtin, so the string needs no asset files.
+    """
+    return build_scene(spec).to_xml_string()

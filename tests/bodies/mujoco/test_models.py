@@ -1,0 +1,287 @@
+"""Specification of the pet's MJCF models, the room variants and the PetPhysics accessors."""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import mujoco
+import numpy as np
+import pytest
+from dm_control import mjcf
+
+from embodied_pet.bodies.mujoco import models
+from embodied_pet.bodies.mujoco.models import (
+    ROOM_VARIANTS,
+    Obstacle,
+    RoomSpec,
+    build_scene,
+    model_dir,
+    room_variant,
+    scene_xml,
+)
+from embodied_pet.bodies.mujoco.physics import PetPhysics
+
+DECORATIVE_GEOMS: tuple[str, ...] = ()
+"""Geoms allowed to stay unnamed; every geom in the models is named, so none."""
+
+SCENE = Path(__file__).resolve().parents[3] / "models" / "scene.xml"
+
+
+def _names(model: mujoco.MjModel, obj: mujoco.mjtObj, count: int) -> list[str]:
+    return [mujoco.mj_id2name(model, obj, i) or "" for i in range(count)]
+
+
+def _steps(seconds: float, physics: PetPhysics) -> int:
+    return round(seconds / physics.model.opt.timestep)
+
+
+# --- the XML -------------------------------------------------------------------------------
+
+
+def test_scene_loads_with_mujoco_from_the_checkout_path() -> None:
+    model = mujoco.MjModel.from_xml_path(str(SCENE))
+    assert model.nu == 2 and model.ntendon == 2
+
+
+def test_scene_loads_with_dm_control_mjcf() -> None:
+    physics = mjcf.Physics.from_mjcf_model(mjcf.from_path(str(SCENE)))
+    assert physics.model.nbody == 7  # world, pet, 2 wheels, 2 docks, ball
+
+
+def test_model_dir_holds_all_three_models() -> None:
+    for name in ("pet.xml", "room.xml", "scene.xml"):
+        assert (model_dir() / name).is_file()
+
+
+def test_model_dir_names_every_path_tried(monkeypatch: pytest.MonkeyPatch,
+                                          tmp_path: Path) -> None:
+    monkeypatch.setenv(models.MODELS_ENV, str(tmp_path))
+    monkeypatch.setattr(models.importlib.resources, "files", lambda _: tmp_path / "pkg")
+    monkeypatch.setattr(models, "__file__", str(tmp_path / "a" / "b" / "models.py"))
+    with pytest.raises(FileNotFoundError) as error:
+        model_dir()
+    assert str(tmp_path / "scene.xml") in str(error.value)
+    assert str(tmp_path / "pkg" / "models" / "scene.xml") in str(error.value)
+
+
+def test_every_element_that_matters_is_named() -> None:
+    m = mujoco.MjModel.from_xml_path(str(SCENE))
+    kinds = {
+        "body": (mujoco.mjtObj.mjOBJ_BODY, m.nbody),
+        "joint": (mujoco.mjtObj.mjOBJ_JOINT, m.njnt),
+        "actuator": (mujoco.mjtObj.mjOBJ_ACTUATOR, m.nu),
+        "sensor": (mujoco.mjtObj.mjOBJ_SENSOR, m.nsensor),
+        "tendon": (mujoco.mjtObj.mjOBJ_TENDON, m.ntendon),
+        "camera": (mujoco.mjtObj.mjOBJ_CAMERA, m.ncam),
+        "site": (mujoco.mjtObj.mjOBJ_SITE, m.nsite),
+        "light": (mujoco.mjtObj.mjOBJ_LIGHT, m.nlight),
+    }
+    for kind, (obj, count) in kinds.items():
+        names = _names(m, obj, count)
+        unnamed = [i for i, n in enumerate(names) if not n and not (kind == "body" and i == 0)]
+        assert not unnamed, f"unnamed {kind}s: ids {unnamed}"
+    geoms = _names(m, mujoco.mjtObj.mjOBJ_GEOM, m.ngeom)
+    unnamed_geoms = [i for i, n in enumerate(geoms) if not n]
+    assert len(unnamed_geoms) == len(DECORATIVE_GEOMS), f"unnamed geoms: ids {unnamed_geoms}"
+
+
+def test_sensors_have_the_documented_names() -> None:
+    m = mujoco.MjModel.from_xml_path(str(SCENE))
+    assert set(_names(m, mujoco.mjtObj.mjOBJ_SENSOR, m.nsensor)) == {
+        "pet_pos", "pet_quat", "imu_gyro", "imu_accel", "left_wheel_vel", "right_wheel_vel",
+        "nose_left_pos", "nose_right_pos", "nose_tip_pos", "bumper_touch"}
+
+
+def test_overview_and_chase_cameras_exist() -> None:
+    m = mujoco.MjModel.from_xml_path(str(SCENE))
+    assert {"overview", "chase"} <= set(_names(m, mujoco.mjtObj.mjOBJ_CAMERA, m.ncam))
+
+
+def test_offscreen_buffer_fits_720p_video() -> None:
+    m = mujoco.MjModel.from_xml_path(str(SCENE))
+    assert m.vis.global_.offwidth >= 1280 and m.vis.global_.offheight >= 720
+
+
+def test_autoreset_is_disabled() -> None:
+    m = mujoco.MjModel.from_xml_path(str(SCENE))
+    assert m.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_AUTORESET
+
+
+def test_nose_sites_are_not_collinear() -> None:
+    noses = PetPhysics.from_room().nose_positions()
+    a, b = noses[1] - noses[0], noses[2] - noses[0]
+    assert abs(a[0] * b[1] - a[1] * b[0]) > 1e-3
+
+
+# --- room variants -------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", sorted(ROOM_VARIANTS))
+def test_variant_round_trips_through_its_xml(name: str) -> None:
+    spec = room_variant(name)
+    xml = scene_xml(spec)
+    assert 'file="' not in xml  # builtin textures only: nothing external to ship
+    model = mujoco.MjModel.from_xml_string(xml)
+    physics = PetPhysics.from_room(spec)
+    assert model.ngeom == physics.model.ngeom
+    np.testing.assert_allclose(physics.dock_positions(), np.array(spec.docks))
+    assert physics.pet_pose() == pytest.approx(spec.pet_start, abs=1e-9)
+    assert physics.ball_position() == pytest.approx(spec.ball)
+    for i in range(len(spec.obstacles)):
+        assert model.geom(f"obstacle_{i}").contype == 1
+
+
+def test_small_room_moves_its_walls() -> None:
+    root = build_scene(room_variant("small"))
+    assert root.find("geom", "wall_east").pos[0] == pytest.approx(1.5 + models.WALL_THICKNESS / 2)
+
+
+def test_dock_outside_the_room_is_refused_naming_it() -> None:
+    with pytest.raises(ValueError, match=r"dock 1 at \(2\.5, 0\).*\[-1\.7, 1\.7\]"):
+        RoomSpec(docks=((0.0, -1.0), (2.5, 0.0)))
+
+
+def test_room_without_docks_is_refused() -> None:
+    with pytest.raises(ValueError, match="at least one dock"):
+        RoomSpec(docks=())
+
+
+def test_non_positive_room_size_is_refused() -> None:
+    with pytest.raises(ValueError, match=r"\(0\.0, 4\.0\)"):
+        RoomSpec(size=(0.0, 4.0))
+
+
+def test_flat_obstacle_is_refused() -> None:
+    with pytest.raises(ValueError, match="half_size"):
+        Obstacle(center=(0.0, 0.0), half_size=(0.0, 0.5))
+
+
+def test_unknown_variant_lists_the_valid_names() -> None:
+    with pytest.raises(ValueError, match=r"'attic'.*blocked, default, small, three_docks"):
+        room_variant("attic")
+
+
+def test_one_dock_room_removes_dock_1() -> None:
+    physics = PetPhysics.from_room(RoomSpec(docks=((0.5, -1.0),)))
+    assert physics.dock_positions().shape == (1, 2)
+    assert physics.dock_radius == pytest.approx(models.DOCK_RADIUS)
+
+
+# --- the pet in motion ---------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(("name", "start"), [
+    ("default", (1.8, 1.8, math.pi / 4)),  # facing the north-east corner
+    ("default", (1.75, 0.0, 0.0)),  # facing the east wall
+    ("blocked", (-1.3, -0.4, -math.pi / 2)),  # facing the obstacle
+])
+def test_random_driving_stays_upright_finite_and_warning_free(
+        name: str, start: tuple[float, float, float]) -> None:
+    physics = PetPhysics.from_room(room_variant(name))
+    physics.place_pet(*start)
+    rng = np.random.default_rng(1)
+    (f_lo, f_hi), (t_lo, t_hi) = physics.drive_speed_limits()
+    per_command = _steps(0.1, physics)
+    lowest, bumped = 1.0, 0.0
+    for _ in range(60):  # 6 s
+        physics.set_drive(rng.uniform(f_lo, f_hi), rng.uniform(t_lo, t_hi))
+        for _ in range(per_command):
+            physics.step()
+            lowest = min(lowest, physics.upright())
+            bumped = max(bumped, physics.bumper_force())
+    assert bumped > 0.0, "the pet never touched the wall or obstacle it faced"
+    assert physics.warnings() == []
+    assert lowest > 0.9
+    assert np.all(np.isfinite(physics.data.qpos)) and np.all(np.isfinite(physics.data.qvel))
+
+
+def test_full_forward_command_drives_straight_at_the_commanded_speed() -> None:
+    physics = PetPhysics.from_room()
+    top = physics.drive_speed_limits().forward[1]
+    physics.set_drive(top, 0.0)
+    physics.step(_steps(2.0, physics))
+    x, y, heading = physics.pet_pose()
+    assert 0.9 < x < 2 * top
+    assert abs(y) < 0.02 and abs(heading) < 0.02
+    assert physics.pet_velocity()[0] == pytest.approx(top, rel=0.05)
+    assert physics.upright() > 0.99
+
+
+def test_full_turn_command_rotates_in_place() -> None:
+    physics = PetPhysics.from_room()
+    top = physics.drive_speed_limits().turn[1]
+    physics.set_drive(0.0, top)
+    physics.step(_steps(1.0, physics))
+    x, y, _ = physics.pet_pose()
+    assert math.hypot(x, y) < 0.05
+    assert physics.yaw_rate() == pytest.approx(top, rel=0.05)
+
+
+def test_driving_into_a_wall_is_calm_and_felt_by_the_bumper() -> None:
+    physics = PetPhysics.from_room()
+    physics.place_pet(1.6, 0.0, 0.0)
+    physics.set_drive(physics.drive_speed_limits().forward[1], 0.0)
+    physics.step(_steps(2.0, physics))
+    assert physics.bumper_force() > 0.5
+    assert abs(physics.pet_velocity()[0]) < 0.02
+    assert physics.upright() > 0.98
+    assert physics.warnings() == []
+
+
+def test_pushed_ball_rolls_away_then_comes_to_rest() -> None:
+    physics = PetPhysics.from_room()
+    physics.place_pet(0.0, 0.0, 0.0)
+    physics.place_ball(0.35, 0.0)
+    physics.set_drive(0.5, 0.0)
+    touched = False
+    for _ in range(_steps(1.5, physics)):
+        physics.step()
+        touched = touched or physics.pet_ball_contact()
+    assert touched
+    assert physics.ball_position()[0] > 0.6
+    physics.set_drive(-0.3, 0.0)
+    physics.step(_steps(3.0, physics))
+    assert physics.ball_speed() < 0.01
+    assert not physics.pet_ball_contact()
+
+
+def test_place_pet_sets_pose_and_stops_it() -> None:
+    physics = PetPhysics.from_room()
+    physics.set_drive(0.6, 2.0)
+    physics.step(100)
+    physics.place_pet(0.5, -0.25, 2.0)
+    assert physics.pet_pose() == pytest.approx((0.5, -0.25, 2.0))
+    assert physics.pet_velocity() == (0.0, 0.0)
+
+
+def test_set_drive_clips_to_the_control_range() -> None:
+    physics = PetPhysics.from_room()
+    physics.set_drive(10.0, -10.0)
+    limits = physics.drive_speed_limits()
+    assert physics.named.data.ctrl["forward"] == limits.forward[1]
+    assert physics.named.data.ctrl["turn"] == limits.turn[0]
+
+
+def test_blocked_room_stops_a_pet_driving_straight_to_its_nearest_dock() -> None:
+    spec = room_variant("blocked")
+    physics = PetPhysics.from_room(spec)
+    docks = physics.dock_positions()
+    start = np.array(spec.pet_start[:2])
+    nearest = docks[np.argmin(np.linalg.norm(docks - start, axis=1))]
+    heading = spec.pet_start[2]
+    assert np.allclose(
+        (nearest - start) / np.linalg.norm(nearest - start), (math.cos(heading), math.sin(heading)))
+    physics.set_drive(physics.drive_speed_limits().forward[1], 0.0)
+    physics.step(_steps(4.0, physics))
+    _, y, _ = physics.pet_pose()
+    assert physics.bumper_force() > 0.5
+    assert y > spec.obstacles[0].center[1]  # still on the start side of the obstacle
+
+
+def test_set_drive_refuses_a_non_finite_command() -> None:
+    with pytest.raises(ValueError, match="forward=nan"):
+        PetPhysics.from_room().set_drive(float("nan"), 0.0)

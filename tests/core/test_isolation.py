@@ -1,0 +1,17 @@
+"""The core and the skills are body-agnostic: importing them loads no engine or recorder."""
+
+import subprocess
+import sys
+
+FORBIDDEN = ("mujoco", "dm_control", "rerun", "imageio", "matplotlib")
+
+
+def test_core_and_skills_import_no_engine_renderer_or_recorder():
+    code = (
+        "import sys, embodied_pet.core, embodied_pet.skills\n"
+        "import embodied_pet.core.agent, embodied_pet.core.display, embodied_pet.skills.pet\n"
+        f"bad = [m for m in sys.modules if m.split('.')[0] in {FORBIDDEN!r}]\n"
+        "print(','.join(bad))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == ""

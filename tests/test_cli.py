@@ -1,0 +1,96 @@
+"""The command line: a grid run writes its folder; bad input exits 2 with one line and no folder."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from embodied_pet import runner
+from embodied_pet.config import defaults, validate
+
+
+def cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "embodied_pet.cli", *args], capture_output=True,
+                          text=True, cwd=cwd)
+
+
+def test_a_grid_run_writes_every_artifact(tmp_path):
+    out = tmp_path / "run"
+    res = cli("run", "--body", "grid", "--ticks", "300", "--seed", "0", "--out", str(out), "--quiet")
+    assert res.returncode == 0, res.stderr
+    names = {p.name for p in out.iterdir()}
+    assert names == {"episode.csv", "trace.jsonl", "config.json", "fig4_needs.png",
+                     "fig5_occurrences.png"}
+    header = (out / "episode.csv").read_text().splitlines()[0].split(",")
+    assert header[:12] == ["tick", "time", "hunger", "play", "hunger_active", "play_active", "x",
+                           "y", "heading_x", "heading_y", "activity", "step"]
+    assert len((out / "episode.csv").read_text().splitlines()) == 301
+    cfg = json.loads((out / "config.json").read_text())
+    assert cfg["seed"] == 0 and cfg["room"]["food"] and cfg["config"]["arbiter"]["hunger_on"] == 0.7
+    kinds = {json.loads(line)["kind"] for line in (out / "trace.jsonl").read_text().splitlines()}
+    assert {"threshold", "process_on", "step_entered", "step_done", "anticipation"} <= kinds
+
+
+@pytest.mark.parametrize("args,field", [
+    (["--ticks", "-1"], "ticks"),
+    (["--body", "hovercraft"], "body"),
+    (["--layout", "maze"], "grid.layout"),
+    (["--play-off", "1.5"], "play_off"),
+])
+def test_bad_input_exits_2_with_one_line_and_no_folder(tmp_path, args, field):
+    out = tmp_path / "run"
+    res = cli("run", "--body", "grid", "--out", str(out), *args)
+    assert res.returncode == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and field in lines[0] and "Traceback" not in res.stderr
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("content,field", [
+    ('{"arbiter": {"hunger_on": 1.5}}', "arbiter.hunger_on"),
+    ('{"arbiter": {"hunger_on": 0.1, "hunger_off": 0.3}}', "hunger_off"),
+    ('{"arbiter": {"hungry": 1}}', "hungry"),
+    ("{not json", "not valid JSON"),
+    ("[1, 2]", "JSON object"),
+])
+def test_a_bad_config_file_exits_2_naming_the_field(tmp_path, content, field):
+    path = tmp_path / "cfg.json"
+    path.write_text(content)
+    out = tmp_path / "run"
+    res = cli("run", "--body", "grid", "--config", str(path), "--out", str(out))
+    assert res.returncode == 2 and field in res.stderr and "Traceback" not in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_explain_prints_both_hierarchies_with_no_body():
+    res = cli("explain")
+    assert res.returncode == 0
+    for text in ("hunger process", "play process", "S0", "S1", "S2", "S3", "S4",
+                 "p8 is matches(p7)", "p8 is matches(p9)", "p7() -> Vector: Food direction"):
+        assert text in res.stdout
+
+
+class Exploding:
+    def start(self, episode, folder):
+        pass
+
+    def on_tick(self, episode):
+        if episode.agent.tick_count == 50:
+            raise RuntimeError("boom")
+
+    def finish(self, episode):
+        pass
+
+    def abort(self):
+        self.aborted = True
+
+
+def test_a_failing_run_leaves_no_run_folder_behind(tmp_path):
+    cfg = validate({**defaults(), "body": "grid", "ticks": 100})
+    rec = Exploding()
+    with pytest.raises(RuntimeError, match="boom"):
+        runner.run(cfg, tmp_path / "run", recorders=[rec])
+    assert list(tmp_path.iterdir()) == []
+    assert rec.aborted
