@@ -14,10 +14,9 @@ from pathlib import Path
 from typing import Any
 
 from embodied_pet.core.arbiter import TriggerPolicy
+from embodied_pet.errors import ConfigError
 
-
-class ConfigError(ValueError):
-    """A configuration value is invalid; the message names the field and the allowed values."""
+__all__ = ["ConfigError", "DEFAULTS", "defaults", "load", "merge", "policies", "validate"]
 
 
 BODIES = ("mujoco", "grid")
@@ -45,9 +44,7 @@ DEFAULTS: dict[str, Any] = {
         "initial_hunger": 0.0,
         "initial_play": 0.0,
     },
-    "mujoco": {
-        "room": "default",
-    },
+    "mujoco": {},  # filled from MujocoSettings below
 }
 
 
@@ -131,6 +128,9 @@ def validate(cfg: dict[str, Any]) -> dict[str, Any]:
         _number(grid, key, "grid.", -1.0, 1.0)
     for key in ("initial_hunger", "initial_play"):
         _number(grid, key, "grid.", 0.0, 1.0)
+    from embodied_pet.bodies.mujoco.settings import MujocoSettings
+
+    MujocoSettings.from_dict(cfg["mujoco"])
     return cfg
 
 
@@ -142,3 +142,12 @@ def policies(cfg: dict[str, Any]) -> tuple[TriggerPolicy, TriggerPolicy]:
     play = TriggerPolicy("play", "play", on_above=arb["play_on"], off_at=arb["play_off"],
                          requires_below={"hunger": arb["play_requires_hunger_below"]})
     return hunger, play
+
+
+def _mujoco_defaults() -> dict[str, Any]:
+    from embodied_pet.bodies.mujoco.settings import MujocoSettings
+
+    return MujocoSettings().to_dict()
+
+
+DEFAULTS["mujoco"] = _mujoco_defaults()

@@ -128,13 +128,18 @@ class Executor:
     # -- running ----------------------------------------------------------------------------
     def run(self, step: Step, goal: Condition | None = None) -> StepRun:
         """Run ``step`` until its goal holds (returns True) or it fails upward (returns False)."""
-        goal = goal or step.goal
+        asked = goal or step.goal
         memory = self.memory.setdefault(step.name, {})
+        goal = step.begin(asked, memory) if asked.expected is not ASSIGNED else asked
         check_after = (goal.source in self.event_sources or step.goal.expected is ASSIGNED
                        or goal.source not in self.primitives)
         tracing = self.trace.enabled
         self.stack.append(step.name)
         if tracing:
+            if goal != asked:
+                self._emit("adaptation", step, action="reassign_goal",
+                           detail=f"{step.name} goal {asked.describe()} -> {goal.describe()} "
+                           "(learnt from an earlier conflict)")
             self._emit("step_entered", step, goal=goal.describe())
         conflicts = total_conflicts = iterations = 0
         try:

@@ -62,6 +62,13 @@ class Step:
                     f"which no anticipation names (anticipations: {sorted(sources)})"
                 )
 
+    def begin(self, goal: Condition, memory: MutableMapping[str, Any]) -> Condition:
+        """The goal for a run that was asked to reach ``goal`` (unchanged by default).
+
+        Subclasses override this to reassign the goal from what earlier runs learnt (a detour).
+        """
+        return goal
+
     def compose(self, goal: Condition, memory: MutableMapping[str, Any]) -> tuple[Condition, ...]:
         """The anticipations for one iteration towards ``goal`` (a fixed composition by default).
 

@@ -13,8 +13,8 @@ kind                   fields
 ``step_failed``        process, path, step, goal, conflicts
 ``anticipation``       process, path, step, source, expected, observed, matched
 ``conflict``           process, path, step, source, expected, observed
-``adaptation``         process, path, step, action, detail (``assign_goal``, ``recompose``,
-                       ``retry``, ``replan``)
+``adaptation``         process, path, step, action, detail (``assign_goal``,
+                       ``reassign_goal``, ``recompose``, ``retry``, ``replan``)
 =====================  ==========================================================================
 
 ``path`` is the active step path, e.g. ``hunger/S0/S1/S2/S3``. Values are JSON numbers, lists (a

@@ -97,7 +97,7 @@
   </tendon>
 
   <actuator>
-    <velocity name="forward" tendon="forward" kv="30" ctrlrange="-0.6 0.6" forcerange="-3 3"/>
+    <velocity name="forward" tendon="forward" kv="30" ctrlrange="-0.6 0.6" forcerange="-2 2"/>
     <velocity name="turn" tendon="turn" kv="2" ctrlrange="-4 4" forcerange="-0.4 0.4"/>
   </actuator>
 

@@ -18,7 +18,7 @@
         <geom type="cylinder" contype="0" conaffinity="0" density="0" rgba="0.25 0.7 0.35 1"/>
       </default>
       <default class="toy">
-        <geom type="sphere" condim="6" priority="1" friction="0.8 0.005 0.006"/>
+        <geom type="sphere" condim="6" priority="1" friction="0.25 0.005 0.006"/>
       </default>
     </default>
   </default>

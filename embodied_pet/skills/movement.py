@@ -2,13 +2,15 @@
 
 The goal ``p8 is (x, y)`` is assigned by the parent (``p8 matches p7``). Each iteration is one
 movement: the primitives for the target's non-zero components (after a dead zone, so a target
-within 22.5 degrees of an axis moves along it) are initiated together, so a diagonal target
-gives one diagonal movement, not a zig-zag.
+within 22.5 degrees of an axis moves along it, and with hysteresis, so a target near a sector
+boundary keeps the last composition) are initiated together: a diagonal target gives one
+diagonal movement, not a zig-zag.
 
 Adaptation: when an axis primitive returns Result 0 (blocked), the step recomposes. A blocked axis
 of a diagonal composition is dropped; a blocked single axis is replaced by a perpendicular one
-(a detour, on the side the target leans to, kept until the detour is over). The blocked axis is
-tried again after ``detour_moves`` movements.
+(a detour, on the side the target leans to, kept until the detour is over). The next runs of the
+step get the detour as their goal (a reassigned goal: turn that way and move), and the blocked
+axis is tried again after ``detour_moves`` runs.
 """
 
 from __future__ import annotations
@@ -28,8 +30,18 @@ _SUCCESS = Result(1)
 _MOVES = {s: Condition(s, _SUCCESS) for s in AXIS_PRIMITIVES.values()}
 
 
-def axis_signs(target: Vector) -> tuple[int, int]:
-    """Signs of the target's components, zero where a component is within the dead zone."""
+def axis_signs(target: Vector, previous: tuple[int, int] | None = None,
+               hysteresis_deg: float = 5.0) -> tuple[int, int]:
+    """Signs of the target's components, zero where a component is within the dead zone.
+
+    With ``previous`` signs, they are kept while the target stays within ``hysteresis_deg`` of
+    their sector, so a target near a sector boundary does not flip the composition every move.
+    """
+    if previous is not None and previous != (0, 0) and target.norm > 0.0:
+        off = math.atan2(target.y, target.x) - math.atan2(previous[1], previous[0])
+        off = abs(math.atan2(math.sin(off), math.cos(off)))
+        if off <= math.radians(22.5 + hysteresis_deg):
+            return previous
     norm = target.norm
     if norm == 0.0:
         return 0, 0
@@ -49,7 +61,7 @@ class MovementStep(Step):
             from where the agent now is; the recomposition is remembered for the next movement.
     """
 
-    def __init__(self, name: str = "S3", detour_moves: int = 4, max_conflicts: int = 0) -> None:
+    def __init__(self, name: str = "S3", detour_moves: int = 6, max_conflicts: int = 0) -> None:
         super().__init__(
             name,
             goal=Condition("p8", ASSIGNED),
@@ -61,32 +73,46 @@ class MovementStep(Step):
             raise ValueError(f"{name}: detour_moves must be >= 1, got {detour_moves}")
         self.detour_moves = detour_moves
 
-    def compose(self, goal: Condition, memory: MutableMapping[str, Any]) -> tuple[Condition, ...]:
+    def begin(self, goal: Condition, memory: MutableMapping[str, Any]) -> Condition:
+        """The goal for this run: the assigned heading, or the detour that replaces a blocked axis.
+
+        Each run that uses a detour counts it down; at zero the blocked axis is tried again.
+        """
         target = goal.expected
         if not isinstance(target, Vector):
             raise TypeError(f"{self.name}: goal must be a Vector, got {target!r}")
-        sx, sy = axis_signs(target)
-        symbols = [AXIS_PRIMITIVES[a] for a in ((sx, 0), (0, sy)) if a != (0, 0)]
         detours: dict[str, list[Any]] = memory.setdefault("detours", {})
         if not detours:
-            return tuple(_MOVES[s] for s in symbols)
-        composed: list[str] = []
+            return goal
+        sx, sy = axis_signs(target, memory.get("signs"))
+        symbols = [AXIS_PRIMITIVES[a] for a in ((sx, 0), (0, sy)) if a != (0, 0)]
+        used: list[str] = []
         for symbol in symbols:
             detour = detours.get(symbol)
             if detour is None:
-                if symbol not in composed:
-                    composed.append(symbol)
+                used.append(symbol)
                 continue
             substitute, left = detour
             if left <= 1:
                 del detours[symbol]
             else:
                 detour[1] = left - 1
-            if substitute is not None and substitute not in composed:
-                composed.append(substitute)
-        if not composed:  # every axis dropped: keep the first, it is tried again
-            composed = symbols[:1]
-        return tuple(_MOVES[s] for s in composed)
+            if substitute is not None:
+                used.append(substitute)
+        if not used or sorted(used) == sorted(symbols):
+            return goal
+        x = sum(PRIMITIVE_AXES[u][0] for u in dict.fromkeys(used))
+        y = sum(PRIMITIVE_AXES[u][1] for u in dict.fromkeys(used))
+        if x == 0 and y == 0:
+            return goal
+        return goal.assign(Vector(float(x), float(y)))
+
+    def compose(self, goal: Condition, memory: MutableMapping[str, Any]) -> tuple[Condition, ...]:
+        target = goal.expected
+        if not isinstance(target, Vector):
+            raise TypeError(f"{self.name}: goal must be a Vector, got {target!r}")
+        sx, sy = memory["signs"] = axis_signs(target, memory.get("signs"))
+        return tuple(_MOVES[AXIS_PRIMITIVES[a]] for a in ((sx, 0), (0, sy)) if a != (0, 0))
 
     def adapt(self, goal: Condition, failed: Condition, memory: MutableMapping[str, Any]) -> str:
         target = goal.expected

@@ -47,23 +47,36 @@ def test_the_movement_step_composes_axes_by_the_signs_of_the_target():
     assert axis_signs(Vector(0.5, -0.5)) == (1, -1)
 
 
-def test_a_blocked_single_axis_is_recomposed_with_a_perpendicular_detour():
+def test_a_blocked_single_axis_becomes_a_perpendicular_detour_for_the_next_runs():
     from embodied_pet.core.conditions import Condition
     from embodied_pet.core.outcomes import Result
     s3 = MovementStep(detour_moves=2)
     memory: dict = {}
     goal = Condition("p8", Vector(1, -0.1))
     detail = s3.adapt(goal, Condition("p3", Result(1)), memory)
-    assert "p6" in detail
-    composed = [[c.source for c in s3.compose(goal, memory)] for _ in range(3)]
-    assert composed == [["p6"], ["p6"], ["p3"]]
+    assert "p6" in detail  # the target leans to -y
+    goals = [s3.begin(goal, memory).expected for _ in range(3)]
+    assert goals == [Vector(0.0, -1.0), Vector(0.0, -1.0), Vector(1, -0.1)]
+    assert [c.source for c in s3.compose(Condition("p8", goals[0]), memory)] == ["p6"]
 
 
-def test_a_detour_onto_an_axis_already_composed_names_it_once():
+def test_a_blocked_axis_of_a_diagonal_is_dropped_and_a_blocked_detour_turns_round():
     from embodied_pet.core.conditions import Condition
     from embodied_pet.core.outcomes import Result
-    s3 = MovementStep()
-    memory = {"detours": {"p3": ["p5", 3]}, "sides": {}}
-    composed = [c.source for c in s3.compose(Condition("p8", Vector(1, 1)), memory)]
-    assert composed == ["p5"]
-    assert Result(1) == s3.compose(Condition("p8", Vector(1, 1)), memory)[0].expected
+    s3 = MovementStep(detour_moves=3)
+    memory: dict = {}
+    diagonal = Condition("p8", Vector(1, 1))
+    s3.adapt(diagonal, Condition("p3", Result(1)), memory)
+    assert s3.begin(diagonal, memory).expected == Vector(0.0, 1.0)
+    memory = {}
+    straight = Condition("p8", Vector(0, -1))
+    s3.adapt(straight, Condition("p6", Result(1)), memory)
+    detour = s3.begin(straight, memory)
+    s3.adapt(detour, Condition(_sym(detour.expected), Result(1)), memory)
+    turned = s3.begin(straight, memory).expected
+    assert turned == Vector(-detour.expected.x, -detour.expected.y)
+
+
+def _sym(v):
+    from embodied_pet.skills.movement import AXIS_PRIMITIVES
+    return AXIS_PRIMITIVES[(int(v.x), int(v.y))]

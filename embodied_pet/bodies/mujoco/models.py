@@ -101,6 +101,8 @@ class RoomSpec:
         obstacles: interior boxes.
         ball: (x, y) of the ball at the start.
         pet_start: (x, y, heading) of the pet at the start; heading in rad, 0 faces +x.
+        start_hunger: the hunger the pet starts with in this room's own start state (a scenario
+            such as the blocked path starts hungry); None: the battery's configured charge.
     """
 
     size: tuple[float, float] = (4.0, 4.0)
@@ -108,6 +110,7 @@ class RoomSpec:
     obstacles: tuple[Obstacle, ...] = ()
     ball: tuple[float, float] = (0.0, 1.0)
     pet_start: tuple[float, float, float] = field(default=(0.0, 0.0, 0.0))
+    start_hunger: float | None = None
 
     def __post_init__(self) -> None:
         if len(self.size) != 2 or min(self.size) <= 0:
@@ -130,6 +133,7 @@ ROOM_VARIANTS: dict[str, RoomSpec] = {
     "blocked": RoomSpec(
         obstacles=(Obstacle(center=(-1.3, -0.6), half_size=(0.6, 0.05)),),
         pet_start=(-1.3, 0.3, -math.pi / 2),
+        start_hunger=0.75,
     ),
     "three_docks": RoomSpec(docks=((-1.3, -1.5), (1.3, -1.5), (1.4, 1.3))),
     "small": RoomSpec(size=(3.0, 3.0), docks=((-0.9, -0.9), (0.9, -0.9)), ball=(0.0, 0.7)),

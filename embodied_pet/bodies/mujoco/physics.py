@@ -141,6 +141,13 @@ class PetPhysics(mjcf.Physics):
         a = self._act
         return float(np.abs(self._act_force[a] * self._act_vel[a]).sum())
 
+    def motor_power(self) -> float:
+        """Returns the power the drive motors deliver in W: the positive part of force * velocity
+        for each actuator (braking is not charged to the battery)."""
+        a = self._act
+        p = self._act_force[a] * self._act_vel[a]
+        return float(p[p > 0.0].sum())
+
     # --- ball and docks ----------------------------------------------------------------------
 
     def ball_position(self) -> tuple[float, float]:

@@ -1,0 +1,98 @@
+"""Parameters of the MuJoCo pet, validated; plain data so they fit in config.json.
+
+Imports no engine: the run configuration can be checked before MuJoCo is loaded.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from embodied_pet.bodies.mujoco.battery import BatteryConfig
+from embodied_pet.bodies.mujoco.controller import ControllerConfig
+from embodied_pet.errors import ConfigError
+
+ROOMS = ("default", "blocked", "three_docks", "small")
+STARTS = ("auto", "random", "room")
+
+
+@dataclass(frozen=True)
+class MujocoSettings:
+    """Everything that shapes the embodied pet's episode.
+
+    Attributes:
+        room: a room variant (see ``models.ROOM_VARIANTS``).
+        start: ``random`` (seeded pose and ball), ``room`` (the variant's own), or ``auto``
+            (the variant's own when it has obstacles, as in the blocked-path scenario).
+        tick_seconds: simulated time per agent tick; at cruise speed one tick moves one grid
+            cell (0.25 m), so grid and MuJoCo rates compare.
+        control_substeps: physics steps between two runs of the drive controller.
+        odor_length: length scale (m) over which an odor falls by 1/e outside its source's reach.
+        ball_reach: distance from the ball's centre within which its odor is 0.5.
+        odor_noise: standard deviation of the noise on each odor sample.
+        drive_noise: relative standard deviation of the forward speed per tick.
+        change_dead_band: odor changes smaller than this count as no change (p2 = 0).
+        block_fraction: an axis is blocked below this fraction of the commanded progress.
+        min_expected_progress: below this commanded progress (m) an axis cannot be blocked.
+        aligned: heading error (rad) below which commanded motion counts as expected progress.
+        initial_play, play_per_idle_tick, play_per_playing_tick: the play need's start and rates.
+    """
+
+    room: str = "default"
+    start: str = "auto"
+    tick_seconds: float = 0.5
+    control_substeps: int = 5
+    odor_length: float = 1.0
+    ball_reach: float = 0.2
+    odor_noise: float = 2e-4
+    drive_noise: float = 0.02
+    change_dead_band: float = 1e-3
+    block_fraction: float = 0.3
+    min_expected_progress: float = 0.05
+    aligned: float = math.radians(15.0)
+    initial_play: float = 0.0
+    play_per_idle_tick: float = 0.05
+    play_per_playing_tick: float = -0.1
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    battery: BatteryConfig = field(default_factory=BatteryConfig)
+
+    def __post_init__(self) -> None:
+        if self.room not in ROOMS:
+            raise ConfigError(f"mujoco.room must be one of {list(ROOMS)}, got {self.room!r}")
+        if self.start not in STARTS:
+            raise ConfigError(f"mujoco.start must be one of {list(STARTS)}, got {self.start!r}")
+        positive = ("tick_seconds", "odor_length", "ball_reach", "block_fraction", "aligned")
+        for name in positive:
+            v = getattr(self, name)
+            if not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
+                raise ConfigError(f"mujoco.{name} must be a number > 0, got {v!r}")
+        for name in ("odor_noise", "drive_noise", "change_dead_band", "min_expected_progress"):
+            v = getattr(self, name)
+            if not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
+                raise ConfigError(f"mujoco.{name} must be a number >= 0, got {v!r}")
+        if not isinstance(self.control_substeps, int) or self.control_substeps < 1:
+            raise ConfigError(
+                f"mujoco.control_substeps must be an integer >= 1, got {self.control_substeps!r}")
+        if not 0.0 <= self.initial_play <= 1.0:
+            raise ConfigError(f"mujoco.initial_play must be in [0, 1], got {self.initial_play!r}")
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> MujocoSettings:
+        """Settings from a config section; unknown fields raise ConfigError naming the valid ones."""
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise ConfigError(f"unknown mujoco fields {unknown}; valid fields: {sorted(known)}")
+        values = dict(data)
+        try:
+            for name, kind in (("controller", ControllerConfig), ("battery", BatteryConfig)):
+                if name in values and isinstance(values[name], dict):
+                    values[name] = kind(**values[name])
+            return cls(**values)
+        except (TypeError, ValueError) as exc:
+            raise ConfigError(str(exc)) from None
