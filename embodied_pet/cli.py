@@ -32,8 +32,19 @@ def _add_run_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--play-off", type=float, default=None,
                    help="also switch play off when play falls to this level (default: only when "
                         "hunger preempts; 0.0 can deadlock, see the README)")
-    p.add_argument("--no-video", action="store_true", help="do not render video.mp4")
-    p.add_argument("--no-rerun", action="store_true", help="do not write recording.rrd")
+    v = p.add_argument_group("video and recording")
+    v.add_argument("--no-video", action="store_true", help="do not render video.mp4")
+    v.add_argument("--no-rerun", action="store_true", help="do not write recording.rrd")
+    v.add_argument("--gl", help="off-screen GL backend: egl or osmesa (default: MUJOCO_GL, "
+                                "else EGL, then OSMesa)")
+    v.add_argument("--camera", help="video camera: overview (default), chase or follow")
+    v.add_argument("--size", help="video size WIDTHxHEIGHT, multiples of 16 (default 640x480)")
+    v.add_argument("--fps", type=float, help="video frame rate (default 30)")
+    v.add_argument("--video-every", type=int, help="a video frame every K ticks (default 1)")
+    v.add_argument("--quality", help="render quality: fast (default: no MSAA, no shadows), "
+                                     "balanced (shadows) or high (4x MSAA and shadows)")
+    v.add_argument("--rerun-images", action="store_true",
+                   help="also log the camera image to the recording")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -58,7 +69,40 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
         cfg["mujoco"]["room"] = args.room
     if args.play_off is not None:
         cfg["arbiter"]["play_off"] = args.play_off
+    rec = cfg["record"]
+    if args.no_video:
+        rec["video"] = False
+    if args.no_rerun:
+        rec["rerun"] = False
+    if args.rerun_images:
+        rec["rerun_images"] = True
+    for key, value in (("gl", args.gl), ("camera", args.camera), ("fps", args.fps),
+                       ("video_every", args.video_every), ("quality", args.quality)):
+        if value is not None:
+            rec[key] = value
+    if args.size is not None:
+        rec["size"] = _size(args.size)
     return config_mod.validate(cfg)
+
+
+def _size(text: str) -> list[int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise ConfigError(f"--size must look like 640x480, got {text!r}") from None
+    return [w, h]
+
+
+def _select_gl(cfg: dict[str, Any]) -> None:
+    """Pick the off-screen GL backend before anything imports mujoco (probed when rendering)."""
+    rec = cfg["record"]
+    renders = cfg["body"] == "mujoco" and (rec["video"] or rec["rerun_images"])
+    if cfg["body"] == "mujoco" or rec["gl"] is not None:
+        from embodied_pet import gl
+
+        info = gl.select(rec["gl"], probe=renders)
+        if renders:
+            print(f"rendering with {info.backend}: {info.renderer}", file=sys.stderr)
 
 
 def _explain() -> int:
@@ -75,6 +119,7 @@ def _run(args: argparse.Namespace) -> int:
     from embodied_pet import runner
 
     cfg = resolve_config(args)
+    _select_gl(cfg)
     out = args.out or Path("runs") / (
         f"{cfg['body']}-seed{cfg['seed']}-{time.strftime('%Y%m%d-%H%M%S')}")
     bar = None
@@ -83,13 +128,16 @@ def _run(args: argparse.Namespace) -> int:
 
         bar = tqdm(total=cfg["ticks"], unit="tick", desc=f"{cfg['body']} pet", leave=False)
     try:
-        runner.run(cfg, out, progress=(lambda _n: bar.update(1)) if bar else None)
+        runner.run(cfg, out, recorders=runner.recorders_for(cfg),
+                   progress=(lambda _n: bar.update(1)) if bar else None)
     finally:
         if bar is not None:
             bar.close()
     print(f"run folder: {out}")
     for name in sorted(p.name for p in out.iterdir()):
         print(f"  {out / name}")
+    if (out / "recording.rrd").exists():
+        print(f"open the recording with:  rerun {out / 'recording.rrd'}")
     return 0
 
 

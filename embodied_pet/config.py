@@ -16,7 +16,7 @@ from typing import Any
 from embodied_pet.core.arbiter import TriggerPolicy
 from embodied_pet.errors import ConfigError
 
-__all__ = ["ConfigError", "DEFAULTS", "defaults", "load", "merge", "policies", "validate"]
+__all__ = ["DEFAULTS", "ConfigError", "defaults", "load", "merge", "policies", "validate"]
 
 
 BODIES = ("mujoco", "grid")
@@ -45,7 +45,22 @@ DEFAULTS: dict[str, Any] = {
         "initial_play": 0.0,
     },
     "mujoco": {},  # filled from MujocoSettings below
+    "record": {
+        "video": True,
+        "camera": "overview",
+        "size": [640, 480],
+        "fps": 30,
+        "video_every": 1,
+        "quality": "fast",
+        "rerun": True,
+        "rerun_images": False,
+        "gl": None,
+    },
 }
+
+CAMERAS = ("overview", "chase", "follow")
+QUALITIES = ("fast", "balanced", "high")
+GL_BACKENDS = ("egl", "osmesa")
 
 
 def defaults() -> dict[str, Any]:
@@ -131,7 +146,33 @@ def validate(cfg: dict[str, Any]) -> dict[str, Any]:
     from embodied_pet.bodies.mujoco.settings import MujocoSettings
 
     MujocoSettings.from_dict(cfg["mujoco"])
+    _validate_record(cfg["record"])
     return cfg
+
+
+def _validate_record(rec: dict[str, Any]) -> None:
+    for key in ("video", "rerun", "rerun_images"):
+        if not isinstance(rec[key], bool):
+            raise ConfigError(f"record.{key} must be true or false, got {rec[key]!r}")
+    if rec["camera"] not in CAMERAS:
+        raise ConfigError(f"record.camera must be one of {list(CAMERAS)}, got {rec['camera']!r}")
+    if rec["quality"] not in QUALITIES:
+        raise ConfigError(f"record.quality must be one of {list(QUALITIES)}, got {rec['quality']!r}")
+    if rec["gl"] is not None and rec["gl"] not in GL_BACKENDS:
+        raise ConfigError(f"record.gl must be one of {list(GL_BACKENDS)} or null, got {rec['gl']!r}")
+    size = rec["size"]
+    ok = (isinstance(size, (list, tuple)) and len(size) == 2
+          and all(isinstance(v, int) and not isinstance(v, bool) and v > 0 for v in size))
+    if not ok or size[0] % 16 or size[1] % 16:
+        raise ConfigError(
+            f"record.size must be WIDTHxHEIGHT with both multiples of 16 (H.264, yuv420p), "
+            f"e.g. 640x480 or 1280x720; got {size!r}")
+    fps = rec["fps"]
+    if not isinstance(fps, (int, float)) or isinstance(fps, bool) or not 0 < fps <= 240:
+        raise ConfigError(f"record.fps must be a number in (0, 240], got {fps!r}")
+    every = rec["video_every"]
+    if not isinstance(every, int) or isinstance(every, bool) or every < 1:
+        raise ConfigError(f"record.video_every must be an integer >= 1, got {every!r}")
 
 
 def policies(cfg: dict[str, Any]) -> tuple[TriggerPolicy, TriggerPolicy]:

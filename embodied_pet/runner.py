@@ -106,6 +106,25 @@ def run(cfg: dict[str, Any], out: str | Path, recorders: Sequence[Recorder] = ()
     return ep
 
 
+def recorders_for(cfg: dict[str, Any]) -> list[Recorder]:
+    """The video and rerun recorders a configuration asks for (imported only when asked)."""
+    rec = cfg["record"]
+    out: list[Recorder] = []
+    video = None
+    if rec["video"]:
+        from embodied_pet.record.video_recorder import VideoRecorder
+
+        video = VideoRecorder(camera=rec["camera"], size=tuple(rec["size"]), fps=rec["fps"],
+                              every=rec["video_every"], quality=rec["quality"])
+        out.append(video)
+    if rec["rerun"]:
+        from embodied_pet.record.rerun_log import RerunRecorder
+
+        frames = video.latest_frame if (video is not None and rec["rerun_images"]) else None
+        out.append(RerunRecorder(images=rec["rerun_images"], frame_source=frames))
+    return out
+
+
 def write_artifacts(ep: Episode, folder: RunFolder) -> None:
     """episode.csv, trace.jsonl, config.json, the figures, and what the body adds (model.xml)."""
     from embodied_pet.record.figures import fig4_needs, fig5_occurrences

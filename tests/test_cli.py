@@ -1,6 +1,7 @@
 """The command line: a grid run writes its folder; bad input exits 2 with one line and no folder."""
 
 import json
+import os
 import subprocess
 import sys
 
@@ -17,7 +18,8 @@ def cli(*args, cwd=None):
 
 def test_a_grid_run_writes_every_artifact(tmp_path):
     out = tmp_path / "run"
-    res = cli("run", "--body", "grid", "--ticks", "300", "--seed", "0", "--out", str(out), "--quiet")
+    res = cli("run", "--body", "grid", "--ticks", "300", "--seed", "0", "--out", str(out), "--quiet",
+              "--no-video", "--no-rerun")
     assert res.returncode == 0, res.stderr
     names = {p.name for p in out.iterdir()}
     assert names == {"episode.csv", "trace.jsonl", "config.json", "fig4_needs.png",
@@ -37,6 +39,10 @@ def test_a_grid_run_writes_every_artifact(tmp_path):
     (["--body", "hovercraft"], "body"),
     (["--layout", "maze"], "grid.layout"),
     (["--play-off", "1.5"], "play_off"),
+    (["--size", "650x480"], "multiples of 16"),
+    (["--camera", "ceiling"], "record.camera"),
+    (["--video-every", "0"], "video_every"),
+    (["--quality", "ultra"], "record.quality"),
 ])
 def test_bad_input_exits_2_with_one_line_and_no_folder(tmp_path, args, field):
     out = tmp_path / "run"
@@ -62,6 +68,16 @@ def test_a_bad_config_file_exits_2_naming_the_field(tmp_path, content, field):
     assert res.returncode == 2 and field in res.stderr and "Traceback" not in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1
     assert not out.exists()
+
+
+def test_an_unknown_gl_backend_exits_2_listing_the_valid_ones_and_writes_nothing(tmp_path):
+    out = tmp_path / "run"
+    env = {**os.environ, "MUJOCO_GL": "bogus"}
+    res = subprocess.run([sys.executable, "-m", "embodied_pet.cli", "run", "--ticks", "5",
+                          "--out", str(out)], capture_output=True, text=True, env=env, cwd=tmp_path)
+    assert res.returncode == 2
+    assert "egl" in res.stderr and "osmesa" in res.stderr and "Traceback" not in res.stderr
+    assert not out.exists() and not list(tmp_path.rglob("*.mp4"))
 
 
 def test_explain_prints_both_hierarchies_with_no_body():

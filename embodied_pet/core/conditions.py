@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Union
 
 from embodied_pet.core.outcomes import Amplitude, Outcome, Vector
 
@@ -45,7 +44,7 @@ class Matches:
         return f"matches({self.source})"
 
 
-Expected = Union[Outcome, float, _Marker, Matches]
+Expected = Outcome | float | _Marker | Matches
 
 
 @dataclass(frozen=True, slots=True)
@@ -117,7 +116,7 @@ def value_matches(expected: Expected, observed: object, tol: Tolerance) -> bool:
         return True
     if kind is float or kind is int:
         level = observed.value if type(observed) is Amplitude else observed  # type: ignore[union-attr]
-        return isinstance(level, (int, float)) and abs(float(level) - expected) <= tol.level  # type: ignore[arg-type]
+        return isinstance(level, (int, float)) and abs(float(level) - float(expected)) <= tol.level  # type: ignore[arg-type]
     if kind is _Marker or kind is Matches:
         raise ValueError(f"expected value {expected!r} must be resolved before it is compared")
     return type(observed) is kind and observed == expected

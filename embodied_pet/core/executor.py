@@ -209,10 +209,9 @@ class Executor:
             resolved = self.resolve(condition)
             emerging = child.goal.expected is ASSIGNED
             if not emerging and source not in self.event_sources \
-                    and resolved.expected is not ANYTHING:
-                if self.holds(resolved):
-                    self._check(step, resolved, self.last[source])
-                    continue
+                    and resolved.expected is not ANYTHING and self.holds(resolved):
+                self._check(step, resolved, self.last[source])
+                continue
             if isinstance(condition.expected, Matches):
                 self._assign(child, resolved)
             done = yield from self.run(child, resolved if emerging else None)

@@ -22,7 +22,7 @@ class Need:
     def change(self, delta: float) -> float:
         """Add ``delta``, clip to [0, 1], return the new value."""
         v = self.value + delta
-        self.value = 0.0 if v < 0.0 else 1.0 if v > 1.0 else v
+        self.value = 0.0 if v < 0.0 else min(v, 1.0)
         return self.value
 
     def __repr__(self) -> str:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import ClassVar, Union
+from typing import ClassVar
 
 AMPLITUDE_MAX = 0.5
 
@@ -82,7 +82,7 @@ class Vector:
         return [round(self.x, 6), round(self.y, 6)]
 
 
-Outcome = Union[Amplitude, Change, Result, Vector]
+Outcome = Amplitude | Change | Result | Vector
 OUTCOME_TYPES: dict[str, type] = {t.kind: t for t in (Amplitude, Change, Result, Vector)}
 
 #: Outcome kinds that report an event produced by an action (they can only be observed after it),

@@ -10,7 +10,7 @@ import shutil
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Self
 
 BASE_COLUMNS = (
     "tick", "time", "hunger", "play", "hunger_active", "play_active",
@@ -65,7 +65,7 @@ class RunFolder:
         self.path = Path(path)
         self.tmp: Path | None = None
 
-    def __enter__(self) -> RunFolder:
+    def __enter__(self) -> Self:
         parent = self.path.parent
         parent.mkdir(parents=True, exist_ok=True)
         self.tmp = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=parent))

@@ -9,9 +9,9 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
-from embodied_pet.record.episode import EpisodeTable  # noqa: E402
+from embodied_pet.record.episode import EpisodeTable
 
 EAT_COLOUR = "#7b2cbf"
 PLAY_COLOUR = "#d62828"

@@ -63,7 +63,7 @@ def wall_layout() -> GridLayout:
 
     The wall runs along y = 6 from the left edge to x = 14, leaving a gap on the right.
     """
-    return GridLayout(walls=tuple((x, 6) for x in range(0, 15)), agent_start=(10, 9))
+    return GridLayout(walls=tuple((x, 6) for x in range(15)), agent_start=(10, 9))
 
 
 LAYOUTS = {"open": GridLayout, "wall": wall_layout}

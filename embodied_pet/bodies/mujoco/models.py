@@ -14,10 +14,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-
-# mujoco and dm_control pick their GL backend on import, GLFW first; this project is headless.
-os.environ.setdefault("MUJOCO_GL", "egl")
-
 from dm_control import mjcf
 
 MODELS_ENV = "EMBODIED_PET_MODELS"

@@ -10,11 +10,7 @@ last full step.
 from __future__ import annotations
 
 import math
-import os
 from typing import NamedTuple
-
-# mujoco and dm_control pick their GL backend on import, GLFW first; this project is headless.
-os.environ.setdefault("MUJOCO_GL", "egl")
 
 import mujoco
 import numpy as np

@@ -1,0 +1,320 @@
+"""Records an episode as a rerun recording (recording.rrd): room, pet, needs, step path and events.
+
+Every ``rr.`` call of the project lives in this module. Per-tick data is buffered and sent with
+``send_columns`` every ``chunk_ticks`` ticks and at the end (a per-tick ``log`` call costs 35-80 µs,
+a column row ~2 µs); the room, the pet's and the ball's shapes and the series styles are static.
+
+Entities: ``world/room/{floor,walls,obstacles,food,docks}`` (static), ``world/pet`` (Transform3D per
+tick) with ``world/pet/body`` and ``world/pet/heading`` under it, ``world/ball`` (+ ``/shape``),
+``world/trail``, ``needs/{hunger,play}``, ``needs/thresholds/<name>``, ``processes/{hunger,play}``
+(0/1), ``body/{soc,upright}`` (MuJoCo), ``log/steps``, ``log/events``, ``camera/image`` (optional).
+Timelines: ``tick`` (sequence) and ``sim_time`` (duration, s). Open with ``rerun recording.rrd``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+from rerun.components import FillMode, InterpolationMode
+
+from embodied_pet.record.rerun_scene import Scene, for_body, split_poses
+
+APPLICATION_ID = "embodied_pet"
+FrameSource = Callable[[], np.ndarray | None]
+L = rr.TextLogLevel
+EVENT_LEVELS = {"conflict": L.WARN, "adaptation": L.INFO, "step_failed": L.ERROR,
+                "process_on": L.INFO, "process_off": L.INFO}
+NEED_COLOURS = {"hunger": (123, 44, 191), "play": (214, 40, 40)}  # as in the paper's figures
+SOLID = FillMode.Solid
+
+
+def recording_id(cfg: dict[str, Any]) -> str:
+    """``<body>-seed<seed>-<config hash>``: equal for equal runs, so ``rrd compare`` works."""
+    digest = hashlib.sha1(json.dumps(cfg, sort_keys=True, default=str).encode()).hexdigest()[:8]
+    return f"{cfg['body']}-seed{cfg['seed']}-{digest}"
+
+
+def event_text(e: dict[str, Any]) -> str:
+    """One line for a trace event: the step, and the source, expected and observed values."""
+    k, where = e["kind"], f"step {e.get('step')} ({e.get('path')})"
+    if k == "conflict":
+        return (f"conflict in {where}: {e['source']} expected {e['expected']}, "
+                f"observed {e['observed']}")
+    if k == "adaptation":
+        return f"adaptation in {where}: {e['action']}: {e['detail']}"
+    if k == "step_failed":
+        return f"step failed: {where} after {e['conflicts']} conflicts"
+    if k in ("process_on", "process_off"):
+        why = f" ({e['reason']})" if k == "process_off" else ""
+        return f"process {e['process']} {k[8:]}{why}: {e['need']} = {e['value']}"
+    return f"{k}: {e}"
+
+
+def threshold_levels(episode: Any) -> dict[str, tuple[str, float]]:
+    """``{series name: (need, level)}`` for every arbiter threshold, e.g. ``hunger_on``."""
+    out: dict[str, tuple[str, float]] = {}
+    for p in episode.agent.arbiter.policies:
+        for suffix, level in (("on", p.on_above), ("off", p.off_at), ("yields", p.yields_below)):
+            if level is not None:
+                out[f"{p.process}_{suffix}"] = (p.need, float(level))
+        for need, level in p.requires_below.items():
+            out[f"{p.process}_requires_{need}"] = (need, float(level))
+    return out
+
+
+def blueprint(scene: Scene, images: bool) -> rrb.Blueprint:
+    """The default layout: the 3D world, the needs and process series and the text log, in a row."""
+    (x0, y0, _), (hx, hy, _) = scene.floor.centers[0], scene.floor.half_sizes[0]
+    eye = rrb.EyeControls3D(position=(x0, y0 - 2.2 * hy, 1.8 * max(hx, hy)),
+                            look_target=(x0, y0, 0.0), eye_up=(0.0, 0.0, 1.0))
+    series: list[rrb.View] = [
+        rrb.TimeSeriesView(origin="needs", name="needs and thresholds"),
+        rrb.TimeSeriesView(origin="/", contents=["/processes/**", "/body/**"],
+                           name="process triggers and body")]
+    if images:
+        series.append(rrb.Spatial2DView(origin="camera", name="camera"))
+    return rrb.Blueprint(rrb.Horizontal(
+        rrb.Spatial3DView(origin="world", name="world", eye_controls=eye),
+        rrb.Vertical(*series), rrb.TextLogView(origin="log", name="steps and events"),
+        column_shares=[2.0, 2.0, 1.5]), collapse_panels=True)
+
+
+class RerunRecorder:
+    """A Recorder (see :mod:`embodied_pet.runner`) that writes ``recording.rrd`` in the run folder.
+
+    Args:
+        images: also log a JPEG camera frame from ``frame_source`` every ``image_every`` ticks.
+        frame_source: returns the current frame as an HxWx3 uint8 array (None: no frame yet,
+            skipped); required with images.
+        image_every: ticks between camera frames.
+        chunk_ticks: ticks buffered before they are sent to the file.
+        trail_every: ticks between updates of the trail.
+        trail_ticks: how many recent ticks the trail shows.
+
+    Raises:
+        ValueError: for ``images=True`` without a ``frame_source``, or a period below 1.
+    """
+
+    def __init__(self, images: bool = False, frame_source: FrameSource | None = None, *,
+                 image_every: int = 10, chunk_ticks: int = 1000, trail_every: int = 10,
+                 trail_ticks: int = 200) -> None:
+        if images and frame_source is None:
+            raise ValueError("RerunRecorder(images=True) needs a frame_source: a callable that "
+                             "returns the current frame as an HxWx3 uint8 array")
+        for name, v in (("image_every", image_every), ("chunk_ticks", chunk_ticks),
+                        ("trail_every", trail_every), ("trail_ticks", trail_ticks)):
+            if v < 1:
+                raise ValueError(f"RerunRecorder {name} must be >= 1, got {v!r}")
+        self.images, self.frame_source = images, frame_source
+        self.image_every, self.chunk_ticks = image_every, chunk_ticks
+        self.trail_every, self.trail_ticks = trail_every, trail_ticks
+        self.path: Path | None = None
+        self._rec: rr.RecordingStream | None = None
+
+    # -- the Recorder protocol --------------------------------------------------------------
+    def start(self, episode: Any, folder: Any) -> None:
+        """Open the recording, send the blueprint and the static scene, subscribe to the trace."""
+        scene, self._sample = for_body(episode)
+        self.path = Path(folder.file("recording.rrd"))
+        cfg = episode.config
+        self._rec = rec = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id(cfg))
+        rec.save(self.path, default_blueprint=blueprint(scene, self.images))
+        rec.send_recording_name(f"{cfg['body']} pet, seed {cfg['seed']}")
+        self._trail_z = scene.trail_z
+        self._thresholds = threshold_levels(episode)
+        self._col = {c: i for i, c in enumerate(episode.table.columns)}
+        self._body_series = [c for c in ("soc", "upright") if c in self._col]
+        self._sent = len(episode.table.rows)
+        self._first: tuple[int, float] | None = None
+        self._poses: list[list[float]] = []
+        self._frames: list[tuple[int, float, bytes]] = []
+        self._events: list[dict[str, Any]] = []
+        self._tail = np.zeros((0, 3), np.float32)
+        self._last_step: str | None = None
+        self._log_static(rec, scene)
+        episode.trace.subscribe(self._on_event)
+
+    def on_tick(self, episode: Any) -> None:
+        """Buffer this tick's poses (and camera frame); send a chunk every ``chunk_ticks``."""
+        self._poses.append(self._sample())
+        rows = episode.table.rows
+        tick = rows[-1][self._col["tick"]]
+        if self.images and tick % self.image_every == 0:
+            frame = self.frame_source()  # type: ignore[misc]
+            if frame is not None:
+                self._frames.append((tick, rows[-1][self._col["time"]], _jpeg(frame)))
+        if len(rows) - self._sent >= self.chunk_ticks:
+            self._send(self._stream, rows)
+
+    def finish(self, episode: Any) -> None:
+        """Send what is buffered and the thresholds, flush, and close the file (with its footer)."""
+        rec, rows = self._stream, episode.table.rows
+        self._send(rec, rows, final=True)
+        if self._first is not None:  # thresholds: constant lines from the first to the last tick
+            ticks = np.array([self._first[0], rows[-1][self._col["tick"]]])
+            times = np.array([self._first[1], rows[-1][self._col["time"]]], np.float64)
+            for name, (_, level) in self._thresholds.items():
+                rec.send_columns(f"needs/thresholds/{name}", _index(ticks, times),
+                                 rr.Scalars.columns(scalars=np.full(2, level)))
+        rec.flush()
+        rec.disconnect()
+        self._rec = None
+
+    def abort(self) -> None:
+        """Close the stream and remove the partial file."""
+        if self._rec is not None:
+            self._rec.disconnect()
+            self._rec = None
+        if self.path is not None:
+            self.path.unlink(missing_ok=True)
+
+    # -- internals --------------------------------------------------------------------------
+    @property
+    def _stream(self) -> rr.RecordingStream:
+        if self._rec is None:
+            raise RuntimeError("RerunRecorder is not recording: call start() first")
+        return self._rec
+
+    def _on_event(self, event: dict[str, Any]) -> None:
+        if self._rec is not None and event["kind"] in EVENT_LEVELS:
+            self._events.append(event)
+
+    def _log_static(self, rec: rr.RecordingStream, scene: Scene) -> None:
+        def log(path: str, *parts: Any) -> None:
+            rec.log(path, *parts, static=True)
+
+        log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP)
+        for name, boxes, colour in (("floor", scene.floor, (205, 200, 190)),
+                                    ("walls", scene.walls, (120, 120, 130)),
+                                    ("obstacles", scene.obstacles, (90, 90, 105)),
+                                    ("food", scene.food, (123, 44, 191))):
+            if len(boxes):
+                log(f"world/room/{name}", rr.Boxes3D(centers=boxes.centers, colors=colour,
+                                                     half_sizes=boxes.half_sizes, fill_mode=SOLID))
+        if len(scene.docks):
+            log("world/room/docks", rr.Cylinders3D(
+                centers=scene.docks, radii=scene.dock_radius, lengths=0.004, fill_mode=SOLID,
+                colors=(60, 170, 90, 160), labels=[f"dock {i}" for i in range(len(scene.docks))]))
+        log("world/pet/body", rr.Ellipsoids3D(centers=[scene.pet_center], colors=(242, 166, 51),
+                                              half_sizes=[scene.pet_half_size], fill_mode=SOLID))
+        log("world/pet/heading", rr.Arrows3D(origins=[scene.arrow_origin], colors=(30, 30, 30),
+                                             vectors=[scene.arrow_vector]))
+        r = scene.ball_radius
+        log("world/ball/shape", rr.Ellipsoids3D(half_sizes=[(r, r, r)], colors=(214, 40, 40),
+                                                fill_mode=FillMode.MajorWireframe))
+        for need, colour in NEED_COLOURS.items():
+            log(f"needs/{need}", rr.SeriesLines(colors=colour, names=need, widths=2.0))
+            log(f"processes/{need}", rr.SeriesLines(colors=colour, names=f"{need} process",
+                                                   interpolation_mode=InterpolationMode.StepAfter))
+        for name, (need, _) in self._thresholds.items():
+            colour = NEED_COLOURS.get(need, (128, 128, 128))
+            log(f"needs/thresholds/{name}", rr.SeriesLines(colors=colour, names=name, widths=0.75))
+        for name in self._body_series:
+            log(f"body/{name}", rr.SeriesLines(names=name))
+
+    def _send(self, rec: rr.RecordingStream, rows: list[tuple[Any, ...]],
+              final: bool = False) -> None:
+        """Send rows ``[self._sent:]`` with their buffered poses, frames and events as columns."""
+        chunk, c = rows[self._sent:], self._col
+        if chunk:
+            cols = list(zip(*chunk, strict=True))
+            ticks = np.asarray(cols[c["tick"]], np.int64)
+            times = np.asarray(cols[c["time"]], np.float64)
+            idx = _index(ticks, times)
+            if self._first is None:
+                self._first = (int(ticks[0]), float(times[0]))
+
+            def scalars(entity: str, column: str) -> None:
+                values = np.asarray(cols[c[column]], np.float64)
+                rec.send_columns(entity, idx, rr.Scalars.columns(scalars=values))
+
+            for need in NEED_COLOURS:
+                scalars(f"needs/{need}", need)
+                scalars(f"processes/{need}", f"{need}_active")
+            for name in self._body_series:
+                scalars(f"body/{name}", name)
+            pet_xyz, pet_q, ball_xyz, ball_q = split_poses(self._poses[:len(chunk)])
+            del self._poses[:len(chunk)]
+            rec.send_columns("world/pet", idx,
+                             rr.Transform3D.columns(translation=pet_xyz, quaternion=pet_q))
+            rec.send_columns("world/ball", idx,
+                             rr.Transform3D.columns(translation=ball_xyz, quaternion=ball_q))
+            self._send_trail(rec, ticks, times, pet_xyz, final)
+            self._send_steps(rec, ticks, times, cols[c["step"]])
+            self._sent = len(rows)
+        if self._events and rows:  # events of agent.close() may come after the last chunk
+            ref = chunk or rows[-1:]
+            self._send_events(rec, np.array([r[c["tick"]] for r in ref], np.int64),
+                              np.array([r[c["time"]] for r in ref], np.float64))
+        if self._frames:
+            f_ticks, f_times, blobs = zip(*self._frames, strict=True)
+            rec.send_columns("camera/image", _index(np.asarray(f_ticks), np.asarray(f_times)),
+                             rr.EncodedImage.columns(blob=list(blobs),
+                                                     media_type=["image/jpeg"] * len(blobs)))
+            self._frames.clear()
+
+    def _send_trail(self, rec: rr.RecordingStream, ticks: np.ndarray, times: np.ndarray,
+                    xyz: np.ndarray, final: bool) -> None:
+        """The last ``trail_ticks`` positions, every ``trail_every`` ticks and at the last tick.
+
+        Every strip has ``trail_ticks`` points (the start repeats the first position), so the
+        strips go to rerun as one (n, trail_ticks, 3) array, its fast path.
+        """
+        new = np.column_stack((xyz[:, :2], np.full(len(xyz), self._trail_z))).astype(np.float32)
+        if not len(self._tail):
+            self._tail = np.repeat(new[:1], self.trail_ticks - 1, axis=0)
+        path = np.concatenate((self._tail, new))
+        at = np.flatnonzero(ticks % self.trail_every == 0)
+        if final and (not len(at) or at[-1] != len(ticks) - 1):
+            at = np.append(at, len(ticks) - 1)
+        if len(at):
+            ends = at + len(self._tail) + 1
+            strips = path[ends[:, None] + np.arange(-self.trail_ticks, 0)]
+            rec.send_columns("world/trail", _index(ticks[at], times[at]),
+                             rr.LineStrips3D.columns(strips=strips))
+        self._tail = path[-(self.trail_ticks - 1):] if self.trail_ticks > 1 else path[:0]
+
+    def _send_steps(self, rec: rr.RecordingStream, ticks: np.ndarray, times: np.ndarray,
+                    steps: tuple[str, ...]) -> None:
+        """The active step path at each tick where it changed."""
+        at, text, last = [], [], self._last_step
+        for i, s in enumerate(steps):
+            if s != last:
+                at.append(i)
+                text.append(s or "(no active process)")
+                last = s
+        self._last_step = last
+        if at:
+            rec.send_columns("log/steps", _index(ticks[at], times[at]),
+                             rr.TextLog.columns(text=text, level=[L.INFO] * len(at)))
+
+    def _send_events(self, rec: rr.RecordingStream, ticks: np.ndarray, times: np.ndarray) -> None:
+        """Buffered conflicts, adaptations and process switches, at their tick's sim time."""
+        ev_ticks = np.array([e["tick"] for e in self._events], np.int64)
+        i = np.clip(np.searchsorted(ticks, ev_ticks), 0, len(ticks) - 1)
+        rec.send_columns("log/events", _index(ev_ticks, times[i]),
+                         rr.TextLog.columns(text=[event_text(e) for e in self._events],
+                                            level=[EVENT_LEVELS[e["kind"]] for e in self._events]))
+        self._events.clear()
+
+
+def _index(ticks: np.ndarray, times: np.ndarray) -> list[rr.TimeColumn]:
+    return [rr.TimeColumn("tick", sequence=ticks), rr.TimeColumn("sim_time", duration=times)]
+
+
+def _jpeg(frame: np.ndarray, quality: int = 85) -> bytes:
+    """A camera frame (HxWx3 uint8) as JPEG bytes."""
+    from PIL import Image
+
+    buf = io.BytesIO()
+    image = Image.fromarray(np.ascontiguousarray(frame, dtype=np.uint8))
+    image.save(buf, format="JPEG", quality=quality)
+    return buf.getvalue()

@@ -1,0 +1,223 @@
+"""Writes H.264 video (libx264, yuv420p) from RGB frames, encoding in a background thread.
+
+The caller renders frames and hands them to :meth:`VideoWriter.write`, which queues them (a
+bounded queue, so memory stays flat when the encoder falls behind); a thread feeds them to an
+ffmpeg process (imageio-ffmpeg), so simulation, rendering and encoding overlap. The file is
+written under a hidden temporary name beside ``path`` and renamed to ``path`` only by
+:meth:`VideoWriter.close`; :meth:`VideoWriter.abort` (or an exception inside a ``with`` block)
+kills ffmpeg and deletes the partial file, so a broken mp4 never appears at ``path``.
+"""
+
+from __future__ import annotations
+
+import os
+import queue
+import threading
+import uuid
+from pathlib import Path
+from types import TracebackType
+from typing import Any, Self
+
+import numpy as np
+
+PRESETS = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower",
+           "veryslow")
+"""libx264 speed presets, fastest first."""
+
+MACRO_BLOCK = 16
+"""Width and height must be multiples of this (H.264 macroblocks; no silent rescaling)."""
+
+_STOP = object()
+
+
+class _Abort(BaseException):
+    """Thrown into imageio-ffmpeg's generator so that it kills ffmpeg instead of waiting."""
+
+
+def check_size(size: tuple[int, int]) -> tuple[int, int]:
+    """Validates a (width, height) video size: positive integers, multiples of 16.
+
+    Returns:
+        The size as a tuple of ints.
+
+    Raises:
+        ValueError: naming the size and the nearest valid one.
+    """
+    try:
+        w, h = (int(v) for v in size)
+    except (TypeError, ValueError):
+        raise ValueError(f"video size must be (width, height), got {size!r}; e.g. (640, 480)") from None
+    if w <= 0 or h <= 0 or w % MACRO_BLOCK or h % MACRO_BLOCK or (w, h) != tuple(size):
+        near = (max(MACRO_BLOCK, round(w / MACRO_BLOCK) * MACRO_BLOCK),
+                max(MACRO_BLOCK, round(h / MACRO_BLOCK) * MACRO_BLOCK))
+        raise ValueError(
+            f"video size {w}x{h} is not a multiple of {MACRO_BLOCK} in both dimensions (H.264 "
+            f"macroblocks, and frames are never rescaled); use e.g. {near[0]}x{near[1]} "
+            "(640x480 and 320x240 are valid)")
+    return w, h
+
+
+def check_encoder(preset: str, crf: int, threads: int | None) -> None:
+    """Validates the x264 options.
+
+    Raises:
+        ValueError: an unknown preset, a crf outside [0, 51] or threads below 1.
+    """
+    if preset not in PRESETS:
+        raise ValueError(f"x264 preset {preset!r} is unknown; use one of {', '.join(PRESETS)}")
+    if isinstance(crf, bool) or not isinstance(crf, int) or not 0 <= crf <= 51:
+        raise ValueError(f"x264 crf must be an integer in [0, 51], got {crf!r}; 23 is x264's default")
+    if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int)
+                                or threads < 1):
+        raise ValueError(f"x264 threads must be an integer >= 1 or None (automatic), got {threads!r}")
+
+
+class VideoWriter:
+    """An H.264 mp4 writer whose encoding runs in a background thread.
+
+    Args:
+        path: the mp4 to create (appears only on :meth:`close`).
+        size: (width, height) in pixels, multiples of 16.
+        fps: frames per second of the video.
+        preset: libx264 speed preset (see :data:`PRESETS`); ultrafast leaves the most CPU to
+            the renderer (640x480: ~3.5 ms CPU a frame, ~2 KB a frame at crf 23; veryfast
+            ~4.5 ms, a third of the size).
+        crf: libx264 constant rate factor, 0 (lossless) to 51; 23 is x264's default.
+        queue_size: frames that may wait for the encoder before :meth:`write` blocks.
+        threads: x264 encoder threads; None lets x264 choose (one per core and more), fewer
+            leave more of a small machine to the renderer.
+
+    Raises:
+        ValueError: a size that is not a multiple of 16, fps <= 0, an unknown preset or a crf
+            out of range.
+    """
+
+    def __init__(self, path: str | Path, size: tuple[int, int] = (640, 480), fps: float = 30.0,
+                 preset: str = "ultrafast", crf: int = 23, queue_size: int = 8,
+                 threads: int | None = None) -> None:
+        import imageio_ffmpeg
+
+        self.size = check_size(size)
+        if not fps > 0:
+            raise ValueError(f"video fps must be > 0, got {fps!r}; e.g. 30")
+        check_encoder(preset, crf, threads)
+        if queue_size < 1:
+            raise ValueError(f"queue_size must be >= 1, got {queue_size!r}")
+        params = ["-preset", preset, "-crf", str(crf)]
+        if threads is not None:
+            params += ["-threads", str(threads)]
+        self.path = Path(path)
+        self.fps = fps
+        self.frames = 0
+        self.tmp = self.path.with_name(f".{self.path.stem}.{uuid.uuid4().hex[:8]}.partial.mp4")
+        self._shape = (self.size[1], self.size[0], 3)
+        self._queue: queue.Queue[Any] = queue.Queue(maxsize=queue_size)
+        self._error: BaseException | None = None
+        self._aborting = False
+        self._closed = False
+        self._gen = imageio_ffmpeg.write_frames(
+            str(self.tmp), self.size, fps=fps, codec="libx264", pix_fmt_in="rgb24",
+            pix_fmt_out="yuv420p", quality=None, macro_block_size=MACRO_BLOCK,
+            ffmpeg_log_level="error", output_params=params)
+        self._gen.send(None)  # starts ffmpeg
+        self._thread = threading.Thread(target=self._encode, name=f"video:{self.path.name}",
+                                        daemon=True)
+        self._thread.start()
+
+    # -- the encoder thread -------------------------------------------------------------------
+    def _encode(self) -> None:
+        gen = self._gen
+        while True:
+            frame = self._queue.get()
+            if frame is _STOP:
+                break
+            if self._error is not None or self._aborting:
+                continue  # keep draining so that write() never blocks on a dead encoder
+            try:
+                gen.send(frame)
+            except BaseException as err:  # noqa: BLE001 - re-raised in the caller
+                self._error = err
+        try:
+            if self._aborting or self._error is not None:
+                gen.throw(_Abort())
+            else:
+                gen.close()  # closes ffmpeg's stdin and waits for it to finish the file
+        except _Abort:
+            pass
+        except BaseException as err:  # noqa: BLE001
+            self._error = self._error or err
+
+    # -- the caller's side --------------------------------------------------------------------
+    def write(self, frame: np.ndarray) -> None:
+        """Queues one (height, width, 3) uint8 RGB frame; blocks while the queue is full.
+
+        The writer keeps a reference until the frame is encoded: do not modify it afterwards.
+
+        Raises:
+            ValueError: the frame's shape or dtype does not match the video.
+            RuntimeError: the writer is closed.
+            Exception: whatever the encoder thread raised (ffmpeg failing, for instance).
+        """
+        if self._closed:
+            raise RuntimeError(f"video writer for {self.path} is closed; open a new one")
+        if self._error is not None:
+            self._raise_error()
+        if frame.shape != self._shape or frame.dtype != np.uint8:
+            raise ValueError(f"video frame must be {self._shape} uint8, got {frame.shape} "
+                             f"{frame.dtype}; render at the writer's size {self.size}")
+        self._queue.put(np.ascontiguousarray(frame))
+        self.frames += 1
+
+    def close(self) -> Path:
+        """Encodes the remaining frames, finishes the file and renames it to ``path``.
+
+        Returns:
+            ``path``.
+
+        Raises:
+            Exception: whatever the encoder raised; the partial file is then deleted.
+        """
+        if self._closed:
+            if self._error is not None:
+                self._raise_error()
+            return self.path
+        self._closed = True
+        self._queue.put(_STOP)
+        self._thread.join()
+        if self._error is not None:
+            self._remove_tmp()
+            self._raise_error()
+        if self.frames == 0:
+            self._remove_tmp()
+            raise RuntimeError(f"no frames were written to {self.path}; an empty mp4 is invalid")
+        os.replace(self.tmp, self.path)
+        return self.path
+
+    def abort(self) -> None:
+        """Stops ffmpeg without finishing the file and deletes the partial file (idempotent)."""
+        self._aborting = True
+        if not self._closed:
+            self._closed = True
+            self._queue.put(_STOP)
+        self._thread.join()
+        self._remove_tmp()
+
+    def _remove_tmp(self) -> None:
+        self.tmp.unlink(missing_ok=True)
+
+    def _raise_error(self) -> None:
+        err = self._error
+        assert err is not None
+        if not self._closed:
+            self.abort()
+        raise err
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self.abort()

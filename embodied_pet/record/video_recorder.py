@@ -1,0 +1,162 @@
+"""Records an episode as video.mp4: frames from the body, the HUD from the episode table, H.264.
+
+:class:`VideoRecorder` implements the runner's Recorder protocol. It picks the frame source by
+body (a MuJoCo camera through :class:`~embodied_pet.record.frames.MujocoFrames`, or the grid
+room drawn by :class:`~embodied_pet.record.frames.GridFrames`), draws the HUD from the latest
+table row and hands the frame to a :class:`~embodied_pet.record.video.VideoWriter`, whose
+encoder thread works while the next ticks are simulated and rendered. The video appears in the
+run folder only when the run succeeds.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from embodied_pet.record.frames import QUALITIES, GridFrames, MujocoFrames
+from embodied_pet.record.hud import HudState, draw_hud, layout
+from embodied_pet.record.video import VideoWriter, check_encoder, check_size
+
+PET_CAMERAS = ("overview", "chase", "follow")
+"""Cameras of the MuJoCo pet's scene (the model is checked again when the recorder starts)."""
+
+VIDEO_NAME = "video.mp4"
+
+
+def hud_state(episode: Any, thresholds: dict[str, list[float]] | None = None) -> HudState:
+    """The HUD's content from the episode's latest table row.
+
+    Args:
+        episode: a runner Episode with at least one row.
+        thresholds: ``episode.thresholds``, when the caller has it at hand.
+    """
+    columns, row = episode.table.columns, episode.table.rows[-1]
+
+    def col(name: str) -> Any:
+        return row[columns.index(name)]
+
+    return HudState(needs={"hunger": col("hunger"), "play": col("play")},
+                    thresholds=episode.thresholds if thresholds is None else thresholds,
+                    active=episode.agent.arbiter.active_process, step=col("step"),
+                    tick=col("tick"), time=col("time"), activity=col("activity"))
+
+
+class VideoRecorder:
+    """Writes ``video.mp4`` into the run folder, one frame every ``every`` ticks, with a HUD.
+
+    Args:
+        camera: MuJoCo camera (overview, chase, follow); ignored for the grid body.
+        size: (width, height), multiples of 16.
+        fps: frames per second of the video (playback speed: ``fps * every`` ticks a second).
+        every: render a frame after every ``every``-th tick.
+        quality: MuJoCo render preset: fast, balanced or high.
+        preset: libx264 preset; crf: libx264 constant rate factor (see VideoWriter).
+        threads: x264 threads; one leaves the most of a small machine to llvmpipe.
+        hud: draw the heads-up overlay.
+
+    Raises:
+        ValueError: an option out of range, naming the value and the allowed ones.
+    """
+
+    def __init__(self, camera: str = "overview", size: tuple[int, int] = (640, 480),
+                 fps: float = 30, every: int = 1, quality: str = "fast",
+                 preset: str = "ultrafast", crf: int = 23, threads: int | None = 1,
+                 hud: bool = True) -> None:
+        self.size = check_size(size)
+        if isinstance(every, bool) or not isinstance(every, int) or every < 1:
+            raise ValueError(f"video every must be an integer >= 1 (ticks per frame), got {every!r}")
+        if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not fps > 0:
+            raise ValueError(f"video fps must be a number > 0, got {fps!r}; e.g. 30")
+        if quality not in QUALITIES:
+            raise ValueError(f"video quality {quality!r} is unknown; use one of "
+                             f"{', '.join(QUALITIES)}")
+        if camera not in PET_CAMERAS:
+            raise ValueError(f"video camera {camera!r} is unknown; use one of "
+                             f"{', '.join(PET_CAMERAS)}")
+        check_encoder(preset, crf, threads)
+        self.camera, self.fps, self.every, self.quality = camera, fps, every, quality
+        self.preset, self.crf, self.threads, self.hud = preset, crf, threads, hud
+        self.writer: VideoWriter | None = None
+        self.source: MujocoFrames | GridFrames | None = None
+        self._render: Callable[[Any], np.ndarray] | None = None
+        self._thresholds: dict[str, list[float]] = {}
+        self._columns: dict[str, int] = {}
+        self._ticks = 0
+        self._latest: np.ndarray | None = None
+
+    # -- the Recorder protocol ----------------------------------------------------------------
+    def start(self, episode: Any, folder: Any) -> None:
+        """Opens the frame source for the episode's body and the writer at the run folder."""
+        body = episode.body
+        columns = episode.table.columns
+        self._columns = {name: columns.index(name) for name in ("x", "y", "activity")}
+        self._thresholds = episode.thresholds
+        if hasattr(body, "physics"):
+            source: MujocoFrames | GridFrames = MujocoFrames(body.physics, self.size, self.camera,
+                                                             self.quality)
+            self._render = lambda ep: source.render()
+        else:
+            top = layout(self.size).height if self.hud else 0
+            source = GridFrames(body, self.size, top=top)
+            trail = source.trail
+            c = self._columns
+            self._render = lambda ep: source.render(
+                [(r[c["x"]], r[c["y"]], r[c["activity"]]) for r in ep.table.rows[-trail:]])
+        self.source = source
+        try:
+            self.writer = VideoWriter(folder.file(VIDEO_NAME), self.size, self.fps,
+                                      preset=self.preset, crf=self.crf, threads=self.threads)
+        except BaseException:
+            source.close()
+            raise
+        self._ticks = 0
+        self._latest = None
+
+    def on_tick(self, episode: Any) -> None:
+        """Renders, overlays and queues a frame after every ``every``-th tick."""
+        self._ticks += 1
+        if (self._ticks - 1) % self.every:
+            return
+        assert self._render is not None and self.writer is not None, "start() first"
+        frame = self._render(episode)
+        if self.hud:
+            draw_hud(frame, hud_state(episode, self._thresholds))
+        self.writer.write(frame)
+        self._latest = frame
+
+    def finish(self, episode: Any) -> None:
+        """Finishes the video (renamed to video.mp4 in the run folder's staging area)."""
+        try:
+            if self.writer is not None:
+                self.writer.close()
+        finally:
+            self._close_source()
+
+    def abort(self) -> None:
+        """Stops the encoder and deletes the partial video (idempotent)."""
+        try:
+            if self.writer is not None:
+                self.writer.abort()
+        finally:
+            self._close_source()
+
+    # -- helpers ------------------------------------------------------------------------------
+    def latest_frame(self) -> np.ndarray | None:
+        """The last frame queued for the video, HUD included; None before the first.
+
+        A frame source for other recorders (rerun images): treat it as read-only, the encoder
+        may still be reading it.
+        """
+        return self._latest
+
+    @property
+    def frames(self) -> int:
+        """Frames queued so far."""
+        return self.writer.frames if self.writer is not None else 0
+
+    def _close_source(self) -> None:
+        if self.source is not None:
+            self.source.close()
+            self.source = None
