@@ -126,7 +126,8 @@ def _run(args: argparse.Namespace) -> int:
     if not args.quiet:
         from tqdm import tqdm
 
-        bar = tqdm(total=cfg["ticks"], unit="tick", desc=f"{cfg['body']} pet", leave=False)
+        bar = tqdm(total=cfg["ticks"], unit="tick", desc=f"{cfg['body']} pet", leave=False,
+                   mininterval=0.2 if sys.stderr.isatty() else 15.0)
     try:
         runner.run(cfg, out, recorders=runner.recorders_for(cfg),
                    progress=(lambda _n: bar.update(1)) if bar else None)

@@ -2,20 +2,26 @@
 
 - p1/p7 (p9): the food (ball) odor sampled at the three nose sites, its mean and the direction
   up its gradient; p2: the change of p1 over the last tick; p8: the heading from the chassis
-  orientation (IMU frame).
+  orientation.
 - p3..p6 initiate a world-axis component of the movement; at the tick the low-level controller
-  drives along the composed direction (a diagonal is one straight movement) for ``tick_seconds``.
-  An axis's Result is 0 when the pet made less than ``block_fraction`` of the progress the
-  controller commanded along it while aligned with the direction (contact, no progress);
-  turning towards a new direction expects no progress.
+  (:class:`controller.Drive`, with its bumper back-off reflex) drives along the composed
+  direction (a diagonal is one straight movement) for ``tick_seconds``. An axis's Result is 0
+  when, while aligned with the direction, the pet made less than ``block_fraction`` of the
+  progress the drive model predicts along that axis (contact, no progress); turning towards a
+  new direction expects no progress, so a turn is never reported as blocked.
 - hunger = 1 - state of charge (:mod:`battery`); play falls 0.1 per tick touching the ball and
   rises 0.05 per tick otherwise, the paper's rates.
+
+A tick without movement is one ``mj_step`` call of ``steps_per_tick`` steps; a moving tick runs
+the controller once per control period (``control_substeps`` physics steps).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
+from collections.abc import Callable
 from typing import Any
 
 import mujoco
@@ -23,7 +29,7 @@ import numpy as np
 
 from embodied_pet.bodies.mujoco import odor
 from embodied_pet.bodies.mujoco.battery import Battery
-from embodied_pet.bodies.mujoco.controller import drive_command, wrap
+from embodied_pet.bodies.mujoco.controller import Drive, heading_of
 from embodied_pet.bodies.mujoco.models import RoomSpec, build_scene, room_variant
 from embodied_pet.bodies.mujoco.physics import PetPhysics
 from embodied_pet.bodies.mujoco.settings import MujocoSettings
@@ -76,32 +82,48 @@ class MujocoBody:
         self.physics = PetPhysics.from_mjcf_model(self.mjcf_model)
         self.physics.place_pet(*spec.pet_start)
         self.physics.place_ball(*spec.ball)
-        self._m, self._d = self.physics.model.ptr, self.physics.data.ptr
-        dt = float(self._m.opt.timestep)
-        steps = round(s.tick_seconds / dt)
+        m = self._m = self.physics.model.ptr
+        self._d = self.physics.data.ptr
+        dt = float(m.opt.timestep)
+        self.steps_per_tick = steps = round(s.tick_seconds / dt)
         if steps % s.control_substeps:
             raise ValueError(
                 f"mujoco.tick_seconds ({s.tick_seconds}) must be a multiple of control_substeps "
                 f"({s.control_substeps}) physics steps of {dt} s")
         self._controls = steps // s.control_substeps
-        self._ctrl_dt = s.control_substeps * dt
-        self._docks = self.physics.dock_positions()
+        self._resolve(m)
+        self._docks = [tuple(p) for p in self.physics.dock_positions().tolist()]
         self.battery = Battery(s.battery)
         if own_start and spec.start_hunger is not None:
             self.battery.soc = 1.0 - spec.start_hunger
         self.needs = {"hunger": Need("hunger", self.battery.hunger),
                       "play": Need("play", s.initial_play)}
         self.tick_count = 0
+        self.drive_joules = 0.0  # energy the drive has drawn so far (for calibration)
         self.activity = "idle"
         self._command = [0, 0]
         self._results = {sym: _RESULTS[1] for sym in AXES}
         self._sense()
         self._p2 = change_of(0.0)
-        functions = {"p1": lambda: self._p1, "p2": lambda: self._p2, "p7": lambda: self._p7,
-                     "p8": lambda: self._p8, "p9": lambda: self._p9,
-                     **{sym: (lambda sym=sym: self._results[sym]) for sym in AXES}}
-        initiators = {sym: (lambda a=a: self._initiate(a)) for sym, a in AXES.items()}
+        functions: dict[str, Callable[[], object]] = {
+            "p1": lambda: self._p1, "p2": lambda: self._p2, "p7": lambda: self._p7,
+            "p8": lambda: self._p8, "p9": lambda: self._p9}
+        for sym in AXES:
+            functions[sym] = functools.partial(self._results.__getitem__, sym)
+        initiators = {sym: functools.partial(self._initiate, a) for sym, a in AXES.items()}
         self.primitives: dict[str, Primitive] = bind(PRIMITIVES, functions, initiators)
+
+    def _resolve(self, m: mujoco.MjModel) -> None:
+        """Index ranges the tick and the senses read, resolved by name once."""
+        s = self.settings
+        self._pet_q = int(m.jnt_qposadr[m.joint("pet_root").id])
+        self._ball_q = int(m.jnt_qposadr[m.joint("ball_root").id])
+        self._ball_geom = int(m.geom("ball").id)
+        self._warning_numbers = self._d.warning.number
+        bodies = [m.body(n).id for n in ("pet", "left_wheel", "right_wheel")]
+        self._pet_geoms = frozenset(np.flatnonzero(np.isin(m.geom_bodyid, bodies)).tolist())
+        self.drive = Drive(s.controller, m, self._d, mujoco.mj_step, s.control_substeps,
+                           self._controls, s.aligned, self._ball_contact)
 
     @classmethod
     def from_config(cls, cfg: dict[str, Any]) -> MujocoBody:
@@ -118,42 +140,36 @@ class MujocoBody:
 
     def tick(self) -> None:
         """Drive for one tick, then charge, play, update needs and the sensory memory."""
-        s, phys = self.settings, self.physics
+        s = self.settings
         cx, cy = self._command
         self._command = [0, 0]
-        target = math.atan2(cy, cx) if (cx or cy) else None
-        x0, y0, _ = phys.pet_pose()
-        gain = 1.0 + s.drive_noise * float(self.rng.standard_normal()) if s.drive_noise else 1.0
-        ex = ey = work = 0.0
-        touched = False
-        m, d, n = self._m, self._d, s.control_substeps
-        for _ in range(self._controls):
-            _, _, yaw = phys.pet_pose()
-            forward, turn = drive_command(s.controller, yaw, target)
-            phys.set_drive(forward * gain, turn)
-            mujoco.mj_step(m, d, n)
-            work += phys.motor_power() * self._ctrl_dt
-            touched = touched or phys.pet_ball_contact()
-            if target is not None and abs(wrap(target - yaw)) < s.aligned:
-                ex += forward * self._ctrl_dt * math.cos(yaw)
-                ey += forward * self._ctrl_dt * math.sin(yaw)
+        q = self._pet_q
+        x0, y0 = self._d.qpos[q:q + 2].tolist()
+        if cx or cy:
+            gain = 1.0 + s.drive_noise * float(self.rng.standard_normal()) if s.drive_noise else 1.0
+            work, travel, touched, (ex, ey), (mx, my) = self.drive.run(math.atan2(cy, cx), gain)
+        else:
+            work = travel = ex = ey = mx = my = 0.0
+            self.drive.stop()
+            self.drive.step(self._m, self._d, self.steps_per_tick)
+            touched = self._ball_contact()
         self._check_health()
-        x1, y1, _ = phys.pet_pose()
-        dx, dy = x1 - x0, y1 - y0
+        least = s.min_expected_progress / (1.4142135623730951 if cx and cy else 1.0)  # per axis
         for sym, (ax, ay) in AXES.items():
             if (ax and ax == cx) or (ay and ay == cy):
                 expected = ex * ax + ey * ay
-                blocked = expected > s.min_expected_progress and \
-                    dx * ax + dy * ay < s.block_fraction * expected
+                blocked = expected > least and mx * ax + my * ay < s.block_fraction * expected
                 self._results[sym] = _RESULTS[not blocked]
+        x1, y1 = self._d.qpos[q:q + 2].tolist()
         previous = self._p1.value
         self._sense()
         docked = self._p1.value >= odor.MAX_ODOR
-        self.battery.tick(work, s.tick_seconds, docked)
+        self.drive_joules += self.battery.drive_energy(work, travel)
+        self.battery.tick(work, travel, s.tick_seconds, docked)
         self.needs["hunger"].value = self.battery.hunger
         self.needs["play"].change(s.play_per_playing_tick if touched else s.play_per_idle_tick)
         self._p2 = change_of(self._p1.value - previous, s.change_dead_band)
-        moved = math.hypot(dx, dy) > 0.02
+        moved = math.hypot(x1 - x0, y1 - y0) > 0.02
         self.activity = ("playing" if touched else "eating" if docked
                          else "moving" if moved else "idle")
         self.tick_count += 1
@@ -195,32 +211,43 @@ class MujocoBody:
         if axis[1]:
             self._command[1] = axis[1]
 
-    def _sample(self, sources: np.ndarray, reach: float) -> np.ndarray:
-        noses = self.physics.nose_positions()
+    def _ball_contact(self) -> bool:
+        """Whether any geom of the pet touches the ball now."""
+        ball, pet = self._ball_geom, self._pet_geoms
+        for a, b in self._d.contact.geom.tolist():
+            if (a == ball and b in pet) or (b == ball and a in pet):
+                return True
+        return False
+
+    def _sample(self, noses: list[list[float]], sources: list[tuple[float, float]],
+                reach: float) -> list[float]:
         values = odor.odor(noses, sources, reach, self.settings.odor_length)
         noise = self.settings.odor_noise
         if noise:  # a saturated reading stays saturated
-            noisy = values + noise * self.rng.standard_normal(values.shape)
-            values = np.where(values >= odor.MAX_ODOR, values, np.clip(noisy, 0.0, odor.MAX_ODOR))
+            top = odor.MAX_ODOR
+            jitter = (noise * self.rng.standard_normal(len(values))).tolist()
+            values = [v if v >= top else min(top, max(0.0, v + e)) for v, e in zip(values, jitter)]
         return values
 
     def _sense(self) -> None:
-        noses = self.physics.nose_positions().copy()
-        _, _, yaw = self.physics.pet_pose()
+        noses = self.physics.nose_positions().tolist()
+        q = self._pet_q
+        yaw = heading_of(*self._d.qpos[q + 3:q + 7].tolist())
         heading = (math.cos(yaw), math.sin(yaw))
-        food = self._sample(self._docks, self.physics.dock_radius)
-        ball = self._sample(np.array([self.physics.ball_position()]), self.settings.ball_reach)
-        self._p1 = Amplitude(float(min(odor.MAX_ODOR, food.mean())))
+        food = self._sample(noses, self._docks, self.physics.dock_radius)
+        b = self._ball_q
+        ball = self._sample(noses, [tuple(self._d.qpos[b:b + 2].tolist())], self.settings.ball_reach)
+        self._p1 = Amplitude(min(odor.MAX_ODOR, sum(food) / len(food)))
         self._p7 = Vector(*odor.direction(noses, food, heading))
         self._p9 = Vector(*odor.direction(noses, ball, heading))
         self._p8 = Vector(*heading)
 
     def _check_health(self) -> None:
-        warnings = self.physics.warnings()
-        if warnings:
+        d = self._d
+        if self._warning_numbers.any():
             raise SimulationError(
-                f"MuJoCo warning {', '.join(warnings)} at tick {self.tick_count} "
+                f"MuJoCo warning {', '.join(self.physics.warnings())} at tick {self.tick_count} "
                 f"(sim time {self.time:.3f} s); the run stops rather than reset the state")
-        if not (np.isfinite(self._d.qpos).all() and np.isfinite(self._d.qvel).all()):
+        if not math.isfinite(sum(d.qpos.tolist()) + sum(d.qvel.tolist())):
             raise SimulationError(
                 f"non-finite physics state at tick {self.tick_count} (sim time {self.time:.3f} s)")

@@ -4,34 +4,57 @@ A source (a dock, the ball) smells 0.5 within its ``reach`` and falls off expone
 length scale ``length`` outside it; a kind's field is its strongest source. The pet learns a
 direction only from the samples at its nose sites (a least-squares plane through them), never
 from the source's coordinates.
+
+The functions work on short sequences of (x, y) pairs (three nose sites, a few sources) in plain
+Python: at this size that is several times cheaper than numpy, and they run every tick.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
-
-import numpy as np
+from collections.abc import Iterable, Sequence
 
 MAX_ODOR = 0.5
 
-
-def odor(points: np.ndarray, sources: np.ndarray, reach: float, length: float) -> np.ndarray:
-    """Field values at ``points`` (n, 2) for ``sources`` (k, 2): 0.5 within ``reach``, then decaying."""
-    d = np.sqrt(((points[:, None, :] - sources[None, :, :]) ** 2).sum(axis=2)).min(axis=1)
-    return MAX_ODOR * np.exp(-np.maximum(d - reach, 0.0) / length)
+Point = Sequence[float]
 
 
-def gradient(points: np.ndarray, values: np.ndarray) -> tuple[float, float]:
-    """The field's gradient in the plane from samples at >= 3 non-collinear points (least squares)."""
-    centre = points.mean(axis=0)
-    a = points - centre
-    b = values - values.mean()
-    g, *_ = np.linalg.lstsq(a, b, rcond=None)
-    return float(g[0]), float(g[1])
+def odor(points: Iterable[Point], sources: Sequence[Point], reach: float,
+         length: float) -> list[float]:
+    """Field values at ``points`` for ``sources``: 0.5 within ``reach``, then decaying."""
+    out = []
+    for px, py in points:
+        d = min(math.hypot(px - sx, py - sy) for sx, sy in sources)
+        out.append(MAX_ODOR if d <= reach else MAX_ODOR * math.exp((reach - d) / length))
+    return out
 
 
-def direction(points: np.ndarray, values: np.ndarray, fallback: Sequence[float]) -> tuple[float, float]:
+def gradient(points: Sequence[Point], values: Sequence[float]) -> tuple[float, float]:
+    """The field's gradient in the plane from samples at >= 3 non-collinear points (least squares).
+
+    Raises:
+        ValueError: if the points are collinear (the plane is not determined).
+    """
+    n = len(points)
+    mx = sum(p[0] for p in points) / n
+    my = sum(p[1] for p in points) / n
+    mv = sum(values) / n
+    sxx = sxy = syy = sxv = syv = 0.0
+    for (px, py), v in zip(points, values):
+        dx, dy, dv = px - mx, py - my, v - mv
+        sxx += dx * dx
+        sxy += dx * dy
+        syy += dy * dy
+        sxv += dx * dv
+        syv += dy * dv
+    det = sxx * syy - sxy * sxy
+    if det <= 1e-12 * (sxx + syy) ** 2:
+        raise ValueError(f"odor.gradient: the sample points {list(points)} are collinear")
+    return (syy * sxv - sxy * syv) / det, (sxx * syv - sxy * sxv) / det
+
+
+def direction(points: Sequence[Point], values: Sequence[float],
+              fallback: Point) -> tuple[float, float]:
     """Unit vector up the gradient; ``fallback`` where the field is flat (saturated or far)."""
     gx, gy = gradient(points, values)
     n = math.hypot(gx, gy)

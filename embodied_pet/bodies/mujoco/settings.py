@@ -28,22 +28,25 @@ class MujocoSettings:
             (the variant's own when it has obstacles, as in the blocked-path scenario).
         tick_seconds: simulated time per agent tick; at cruise speed one tick moves one grid
             cell (0.25 m), so grid and MuJoCo rates compare.
-        control_substeps: physics steps between two runs of the drive controller.
+        control_substeps: physics steps between two runs of the drive controller (10: 50 Hz;
+            the wheel-speed servo is MuJoCo's velocity actuator, at the physics rate).
         odor_length: length scale (m) over which an odor falls by 1/e outside its source's reach.
         ball_reach: distance from the ball's centre within which its odor is 0.5.
         odor_noise: standard deviation of the noise on each odor sample.
         drive_noise: relative standard deviation of the forward speed per tick.
         change_dead_band: odor changes smaller than this count as no change (p2 = 0).
-        block_fraction: an axis is blocked below this fraction of the commanded progress.
-        min_expected_progress: below this commanded progress (m) an axis cannot be blocked.
-        aligned: heading error (rad) below which commanded motion counts as expected progress.
+        block_fraction: an axis is blocked below this fraction of the progress the drive model
+            predicts along it (see ``controller.Drive``).
+        min_expected_progress: below this predicted progress (m) along the movement an axis
+            cannot be blocked (each axis of a diagonal: this over sqrt 2).
+        aligned: heading error (rad) below which the drive is expected to make progress.
         initial_play, play_per_idle_tick, play_per_playing_tick: the play need's start and rates.
     """
 
     room: str = "default"
     start: str = "auto"
     tick_seconds: float = 0.5
-    control_substeps: int = 5
+    control_substeps: int = 10
     odor_length: float = 1.0
     ball_reach: float = 0.2
     odor_noise: float = 2e-4
