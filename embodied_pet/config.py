@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from embodied_pet.core.arbiter import TriggerPolicy
-from embodied_pet.errors import ConfigError
+from embodied_pet.errors import ConfigError, check_one_of
 
 __all__ = ["DEFAULTS", "ConfigError", "defaults", "load", "merge", "policies", "validate"]
 
@@ -117,8 +117,7 @@ def _integer(cfg: dict[str, Any], key: str, lo: int) -> None:
 
 def validate(cfg: dict[str, Any]) -> dict[str, Any]:
     """Check every field; return ``cfg`` unchanged or raise ConfigError."""
-    if cfg["body"] not in BODIES:
-        raise ConfigError(f"body must be one of {list(BODIES)}, got {cfg['body']!r}")
+    check_one_of("body", cfg["body"], BODIES)
     _integer(cfg, "ticks", 0)
     _integer(cfg, "seed", 0)
     arb = cfg["arbiter"]
@@ -136,8 +135,7 @@ def validate(cfg: dict[str, Any]) -> dict[str, Any]:
     grid = cfg["grid"]
     from embodied_pet.bodies.grid.world import LAYOUTS
 
-    if grid["layout"] not in LAYOUTS:
-        raise ConfigError(f"grid.layout must be one of {sorted(LAYOUTS)}, got {grid['layout']!r}")
+    check_one_of("grid.layout", grid["layout"], sorted(LAYOUTS))
     for key in ("hunger_per_move", "hunger_per_eating_tick", "play_per_idle_tick",
                 "play_per_playing_tick"):
         _number(grid, key, "grid.", -1.0, 1.0)
@@ -154,12 +152,9 @@ def _validate_record(rec: dict[str, Any]) -> None:
     for key in ("video", "rerun", "rerun_images"):
         if not isinstance(rec[key], bool):
             raise ConfigError(f"record.{key} must be true or false, got {rec[key]!r}")
-    if rec["camera"] not in CAMERAS:
-        raise ConfigError(f"record.camera must be one of {list(CAMERAS)}, got {rec['camera']!r}")
-    if rec["quality"] not in QUALITIES:
-        raise ConfigError(f"record.quality must be one of {list(QUALITIES)}, got {rec['quality']!r}")
-    if rec["gl"] is not None and rec["gl"] not in GL_BACKENDS:
-        raise ConfigError(f"record.gl must be one of {list(GL_BACKENDS)} or null, got {rec['gl']!r}")
+    check_one_of("record.camera", rec["camera"], CAMERAS)
+    check_one_of("record.quality", rec["quality"], QUALITIES)
+    check_one_of("record.gl", rec["gl"], (*GL_BACKENDS, None))
     size = rec["size"]
     ok = (isinstance(size, (list, tuple)) and len(size) == 2
           and all(isinstance(v, int) and not isinstance(v, bool) and v > 0 for v in size))

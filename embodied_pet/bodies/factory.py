@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from embodied_pet.config import ConfigError
+from embodied_pet.config import BODIES
+from embodied_pet.errors import check_one_of
 
 
 def make_body(cfg: dict[str, Any]) -> Any:
@@ -20,4 +21,5 @@ def make_body(cfg: dict[str, Any]) -> Any:
         from embodied_pet.bodies.mujoco.body import MujocoBody
 
         return MujocoBody.from_config(cfg)
-    raise ConfigError(f"body must be one of ['mujoco', 'grid'], got {cfg['body']!r}")
+    check_one_of("body", cfg["body"], BODIES)
+    raise AssertionError("unreachable")

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from embodied_pet import gl
+from embodied_pet.errors import check_one_of
 from embodied_pet.record.hud import NEED_COLOURS
 
 EAT, PLAY = NEED_COLOURS["hunger"], NEED_COLOURS["play"]
@@ -69,12 +70,8 @@ class MujocoFrames:
                  quality: str = "fast") -> None:
         model, self._data = physics.model.ptr, physics.data.ptr
         cameras = camera_names(model)
-        if camera not in cameras:
-            raise ValueError(f"camera {camera!r} is not in the model; valid cameras: "
-                             f"{', '.join(cameras) or '(none)'}")
-        if quality not in QUALITIES:
-            raise ValueError(f"render quality {quality!r} is unknown; use one of "
-                             f"{', '.join(QUALITIES)}")
+        check_one_of("camera (one of the model's)", camera, cameras)
+        check_one_of("render quality", quality, QUALITIES)
         w, h = size
         ow, oh = model.vis.global_.offwidth, model.vis.global_.offheight
         if w > ow or h > oh:

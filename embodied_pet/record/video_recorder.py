@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from embodied_pet.errors import check_one_of
 from embodied_pet.record.frames import QUALITIES, GridFrames, MujocoFrames
 from embodied_pet.record.hud import HudState, draw_hud, layout
 from embodied_pet.record.video import VideoWriter, check_encoder, check_size
@@ -69,12 +70,8 @@ class VideoRecorder:
             raise ValueError(f"video every must be an integer >= 1 (ticks per frame), got {every!r}")
         if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not fps > 0:
             raise ValueError(f"video fps must be a number > 0, got {fps!r}; e.g. 30")
-        if quality not in QUALITIES:
-            raise ValueError(f"video quality {quality!r} is unknown; use one of "
-                             f"{', '.join(QUALITIES)}")
-        if camera not in PET_CAMERAS:
-            raise ValueError(f"video camera {camera!r} is unknown; use one of "
-                             f"{', '.join(PET_CAMERAS)}")
+        check_one_of("video quality", quality, QUALITIES)
+        check_one_of("video camera", camera, PET_CAMERAS)
         check_encoder(preset, crf, threads)
         self.camera, self.fps, self.every, self.quality = camera, fps, every, quality
         self.preset, self.crf, self.threads, self.hud = preset, crf, threads, hud

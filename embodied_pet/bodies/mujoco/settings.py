@@ -12,7 +12,7 @@ from typing import Any
 
 from embodied_pet.bodies.mujoco.battery import BatteryConfig
 from embodied_pet.bodies.mujoco.controller import ControllerConfig
-from embodied_pet.errors import ConfigError
+from embodied_pet.errors import ConfigError, check_one_of
 
 ROOMS = ("default", "blocked", "three_docks", "small")
 STARTS = ("auto", "random", "room")
@@ -62,10 +62,8 @@ class MujocoSettings:
     battery: BatteryConfig = field(default_factory=BatteryConfig)
 
     def __post_init__(self) -> None:
-        if self.room not in ROOMS:
-            raise ConfigError(f"mujoco.room must be one of {list(ROOMS)}, got {self.room!r}")
-        if self.start not in STARTS:
-            raise ConfigError(f"mujoco.start must be one of {list(STARTS)}, got {self.start!r}")
+        check_one_of("mujoco.room", self.room, ROOMS)
+        check_one_of("mujoco.start", self.start, STARTS)
         positive = ("tick_seconds", "odor_length", "ball_reach", "block_fraction", "aligned")
         for name in positive:
             v = getattr(self, name)
