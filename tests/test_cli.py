@@ -110,3 +110,15 @@ def test_a_failing_run_leaves_no_run_folder_behind(tmp_path):
         runner.run(cfg, tmp_path / "run", recorders=[rec])
     assert list(tmp_path.iterdir()) == []
     assert rec.aborted
+
+
+def test_a_second_run_into_the_same_folder_replaces_the_first_whole(tmp_path):
+    out = tmp_path / "run"
+    first = cli("run", "--body", "grid", "--ticks", "30", "--out", str(out), "--quiet", "--no-rerun")
+    assert first.returncode == 0 and (out / "video.mp4").exists()
+    second = cli("run", "--body", "grid", "--ticks", "20", "--out", str(out), "--quiet",
+                 "--no-video", "--no-rerun")
+    assert second.returncode == 0
+    assert not (out / "video.mp4").exists()  # no stale file from the first run
+    assert len((out / "episode.csv").read_text().splitlines()) == 21
+    assert [p.name for p in tmp_path.iterdir()] == ["run"]  # no temporary folders left

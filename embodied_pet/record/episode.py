@@ -55,10 +55,12 @@ class EpisodeTable:
 
 
 class RunFolder:
-    """Builds a run's files in a hidden temporary folder beside ``path``, then moves them in.
+    """Builds a run's files in a hidden temporary folder beside ``path``, then swaps it in.
 
-    Use as a context manager: on an exception nothing reaches ``path`` and the temporary folder
-    is removed; on success each file is renamed into ``path`` (created if missing).
+    Use as a context manager: on an exception nothing reaches ``path`` (an earlier run there is
+    left as it was) and the temporary folder is removed; on success the temporary folder is
+    renamed to ``path``, replacing an earlier run's folder whole, so the folder holds exactly this
+    run's files.
     """
 
     def __init__(self, path: str | Path) -> None:
@@ -68,6 +70,9 @@ class RunFolder:
     def __enter__(self) -> Self:
         parent = self.path.parent
         parent.mkdir(parents=True, exist_ok=True)
+        if self.path.exists() and not self.path.is_dir():
+            raise FileExistsError(f"run folder {str(self.path)!r} exists and is not a folder; "
+                                  "choose another --out")
         self.tmp = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=parent))
         return self
 
@@ -89,11 +94,15 @@ class RunFolder:
 
     def __exit__(self, exc_type: object, exc: object, tb: object) -> None:
         assert self.tmp is not None
-        try:
-            if exc_type is None:
-                self.path.mkdir(parents=True, exist_ok=True)
-                for item in sorted(self.tmp.iterdir()):
-                    if item.is_file():
-                        os.replace(item, self.path / item.name)
-        finally:
+        if exc_type is not None:
             shutil.rmtree(self.tmp, ignore_errors=True)
+            return
+        self.tmp.chmod(0o755)
+        old = None
+        if self.path.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".old",
+                                        dir=self.path.parent))
+            os.replace(self.path, old / self.path.name)
+        os.replace(self.tmp, self.path)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
