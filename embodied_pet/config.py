@@ -59,6 +59,8 @@ DEFAULTS: dict[str, Any] = {
 }
 
 CAMERAS = ("overview", "chase", "follow")
+MIN_SIZE = (320, 240)
+MAX_SIZE = (1920, 1080)
 QUALITIES = ("fast", "balanced", "high")
 GL_BACKENDS = ("egl", "osmesa")
 
@@ -91,10 +93,14 @@ def load(path: str | Path) -> dict[str, Any]:
         data = json.loads(p.read_text())
     except FileNotFoundError:
         raise ConfigError(f"config file {str(p)!r} does not exist") from None
+    except OSError as exc:
+        raise ConfigError(f"config file {str(p)!r} cannot be read: {exc.strerror}") from None
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
         raise ConfigError(f"config file {str(p)!r} is not valid JSON: {exc}") from None
     if not isinstance(data, dict):
         raise ConfigError(f"config file {str(p)!r} must hold a JSON object, got {type(data).__name__}")
+    if isinstance(data.get("config"), dict) and "versions" in data:
+        data = data["config"]  # a run's config.json: run it again
     return merge(DEFAULTS, data)
 
 
@@ -118,7 +124,7 @@ def _integer(cfg: dict[str, Any], key: str, lo: int) -> None:
 def validate(cfg: dict[str, Any]) -> dict[str, Any]:
     """Check every field; return ``cfg`` unchanged or raise ConfigError."""
     check_one_of("body", cfg["body"], BODIES)
-    _integer(cfg, "ticks", 0)
+    _integer(cfg, "ticks", 1)
     _integer(cfg, "seed", 0)
     arb = cfg["arbiter"]
     for key in ("hunger_on", "hunger_off", "hunger_yields_below", "play_on",
@@ -132,6 +138,8 @@ def validate(cfg: dict[str, Any]) -> dict[str, Any]:
                 f"the process would switch off before it switches on"
             )
     _number(cfg, "heading_tolerance_deg", "", 1.0, 89.0)
+    if not isinstance(cfg["trace_detail"], bool):
+        raise ConfigError(f"trace_detail must be true or false, got {cfg['trace_detail']!r}")
     grid = cfg["grid"]
     from embodied_pet.bodies.grid.world import LAYOUTS
 
@@ -162,6 +170,13 @@ def _validate_record(rec: dict[str, Any]) -> None:
         raise ConfigError(
             f"record.size must be WIDTHxHEIGHT with both multiples of 16 (H.264, yuv420p), "
             f"e.g. 640x480 or 1280x720; got {size!r}")
+    if not (MIN_SIZE[0] <= size[0] <= MAX_SIZE[0] and MIN_SIZE[1] <= size[1] <= MAX_SIZE[1]):
+        raise ConfigError(
+            f"record.size must be between {MIN_SIZE[0]}x{MIN_SIZE[1]} and {MAX_SIZE[0]}x"
+            f"{MAX_SIZE[1]} (the scene's off-screen buffer); got {size[0]}x{size[1]}")
+    if rec["rerun_images"] and not rec["video"]:
+        raise ConfigError("record.rerun_images needs record.video: the images are the video's "
+                          "frames (drop --no-video or --rerun-images)")
     fps = rec["fps"]
     if not isinstance(fps, (int, float)) or isinstance(fps, bool) or not 0 < fps <= 240:
         raise ConfigError(f"record.fps must be a number in (0, 240], got {fps!r}")

@@ -123,14 +123,16 @@ def imported_backend() -> str | None:
 
 def _requested(requested: str | None) -> str | None:
     """The explicit request (argument, else MUJOCO_GL), lower-cased and validated; None if none."""
-    source = "argument" if requested is not None else "MUJOCO_GL"
+    source = "the --gl option" if requested is not None else "MUJOCO_GL"
     value = requested if requested is not None else os.environ.get("MUJOCO_GL")
+    if requested is None and value and value == os.environ.get("EMBODIED_PET_GL_DEFAULT"):
+        return None  # the package's headless default, not a request: probe EGL, then OSMesa
     if value is None or not value.strip():
         return None
     name = value.strip().lower()
     if name not in BACKENDS:
         raise GLBackendError(
-            f"GL backend {value!r} (from the {source}) is not supported; valid backends: "
+            f"GL backend {value!r} (from {source}) is not supported; valid backends: "
             f"{', '.join(BACKENDS)} (e.g. MUJOCO_GL=egl), or unset MUJOCO_GL to pick one "
             "automatically")
     return name

@@ -83,8 +83,8 @@ def run(cfg: dict[str, Any], out: str | Path, recorders: Sequence[Recorder] = ()
     try:
         with RunFolder(out) as folder:
             for rec in recorders:
+                started.append(rec)  # aborted on failure, even when start() itself fails
                 rec.start(ep, folder)
-                started.append(rec)
             for i in range(cfg["ticks"]):
                 step(ep)
                 for rec in recorders:

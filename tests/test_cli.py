@@ -23,7 +23,7 @@ def test_a_grid_run_writes_every_artifact(tmp_path):
     assert res.returncode == 0, res.stderr
     names = {p.name for p in out.iterdir()}
     assert names == {"episode.csv", "trace.jsonl", "config.json", "fig4_needs.png",
-                     "fig5_occurrences.png"}
+                     "fig5_occurrences.png", ".embodied-pet-run"}
     header = (out / "episode.csv").read_text().splitlines()[0].split(",")
     assert header[:12] == ["tick", "time", "hunger", "play", "hunger_active", "play_active", "x",
                            "y", "heading_x", "heading_y", "activity", "step"]
@@ -101,6 +101,39 @@ class Exploding:
 
     def abort(self):
         self.aborted = True
+
+
+def test_a_folder_that_holds_no_run_is_never_replaced(tmp_path):
+    keep = tmp_path / "keep.txt"
+    keep.write_text("mine")
+    res = cli("run", "--body", "grid", "--ticks", "5", "--out", str(tmp_path), "--quiet")
+    assert res.returncode == 2 and "does not hold an earlier run" in res.stderr
+    assert keep.read_text() == "mine" and [p.name for p in tmp_path.iterdir()] == ["keep.txt"]
+
+
+def test_a_runs_config_json_reruns_the_same_episode(tmp_path):
+    first = tmp_path / "a"
+    assert cli("run", "--body", "grid", "--ticks", "50", "--seed", "3", "--out", str(first),
+               "--quiet", "--no-video", "--no-rerun").returncode == 0
+    second = tmp_path / "b"
+    res = cli("run", "--config", str(first / "config.json"), "--out", str(second), "--quiet")
+    assert res.returncode == 0, res.stderr
+    assert (first / "episode.csv").read_text() == (second / "episode.csv").read_text()
+
+
+@pytest.mark.parametrize("content,field", [
+    ('{"mujoco": {"tick_seconds": 0.25}}', "tick_seconds"),
+    ('{"mujoco": {"battery": {"initial_soc": "x"}}}', "mujoco.battery.initial_soc"),
+    ('{"mujoco": {"play_per_idle_tick": "x"}}', "play_per_idle_tick"),
+    ('{"trace_detail": "false"}', "trace_detail"),
+])
+def test_bad_mujoco_settings_exit_2_naming_the_field(tmp_path, content, field):
+    path = tmp_path / "cfg.json"
+    path.write_text(content)
+    res = cli("run", "--config", str(path), "--ticks", "3", "--out", str(tmp_path / "run"),
+              "--no-video", "--no-rerun", "--quiet")
+    assert res.returncode == 2 and field in res.stderr and "Traceback" not in res.stderr
+    assert not (tmp_path / "run").exists()
 
 
 def test_a_failing_run_leaves_no_run_folder_behind(tmp_path):

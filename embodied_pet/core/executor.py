@@ -16,8 +16,8 @@ hierarchy resumes where it stopped on the next tick. Rules:
 - An iteration during which no tick passed waits one tick (an emerging goal such as hunger -> 0
   needs time, not action), so no iteration can loop without time passing.
 - A broken anticipation is a conflict: the iteration stops, the step adapts (its composition, or
-  a plain retry) and iterates again; after ``max_conflicts`` consecutive conflicts it fails upward
-  and the parent sees a conflict of its own.
+  a plain retry) and iterates again; at the first conflict beyond ``max_conflicts`` consecutive
+  ones it fails upward and the parent sees a conflict of its own.
 """
 
 from __future__ import annotations

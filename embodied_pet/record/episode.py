@@ -12,6 +12,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, Self
 
+from embodied_pet.errors import ConfigError
+
 BASE_COLUMNS = (
     "tick", "time", "hunger", "play", "hunger_active", "play_active",
     "x", "y", "heading_x", "heading_y", "activity", "step",
@@ -54,25 +56,35 @@ class EpisodeTable:
         return buf.getvalue()
 
 
+MARKER = ".embodied-pet-run"
+"""A file in every run folder: only a folder that holds it (or an empty one) may be replaced."""
+
+
 class RunFolder:
     """Builds a run's files in a hidden temporary folder beside ``path``, then swaps it in.
 
     Use as a context manager: on an exception nothing reaches ``path`` (an earlier run there is
     left as it was) and the temporary folder is removed; on success the temporary folder is
     renamed to ``path``, replacing an earlier run's folder whole, so the folder holds exactly this
-    run's files.
+    run's files. A folder that is neither empty nor an earlier run is never replaced.
+
+    Raises:
+        ConfigError: ``path`` is a file, or a folder that does not hold a run.
     """
 
     def __init__(self, path: str | Path) -> None:
-        self.path = Path(path)
+        self.path = Path(path).resolve()
         self.tmp: Path | None = None
 
     def __enter__(self) -> Self:
-        parent = self.path.parent
+        p = self.path
+        if p.exists() and not p.is_dir():
+            raise ConfigError(f"run folder {str(p)!r} is a file; choose another --out")
+        if p.is_dir() and any(p.iterdir()) and not (p / MARKER).exists():
+            raise ConfigError(f"run folder {str(p)!r} exists and does not hold an earlier run "
+                              "(it would be replaced); choose an empty or new --out")
+        parent = p.parent
         parent.mkdir(parents=True, exist_ok=True)
-        if self.path.exists() and not self.path.is_dir():
-            raise FileExistsError(f"run folder {str(self.path)!r} exists and is not a folder; "
-                                  "choose another --out")
         self.tmp = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".tmp", dir=parent))
         return self
 
@@ -98,11 +110,20 @@ class RunFolder:
             shutil.rmtree(self.tmp, ignore_errors=True)
             return
         self.tmp.chmod(0o755)
+        (self.tmp / MARKER).write_text("a run folder of embodied-pet; it is replaced whole by "
+                                       "the next run written here\n")
         old = None
-        if self.path.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".old",
-                                        dir=self.path.parent))
-            os.replace(self.path, old / self.path.name)
-        os.replace(self.tmp, self.path)
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)
+        try:
+            if self.path.exists():
+                old = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=".old",
+                                            dir=self.path.parent))
+                os.replace(self.path, old / self.path.name)
+            os.replace(self.tmp, self.path)
+        except OSError:
+            if old is not None and not self.path.exists():
+                os.replace(old / self.path.name, self.path)  # put the earlier run back
+            shutil.rmtree(self.tmp, ignore_errors=True)
+            raise
+        finally:
+            if old is not None:
+                shutil.rmtree(old, ignore_errors=True)

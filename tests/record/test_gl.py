@@ -97,6 +97,21 @@ def test_all_backends_failing_gives_one_message_with_every_backend_and_fix(
     assert "\n" not in msg
 
 
+def test_the_packages_own_headless_default_still_falls_back_to_osmesa(
+        isolated: pytest.MonkeyPatch) -> None:
+    """Importing embodied_pet.bodies.mujoco sets MUJOCO_GL=egl; that is no user request."""
+    isolated.setenv("MUJOCO_GL", "egl")
+    isolated.setenv("EMBODIED_PET_GL_DEFAULT", "egl")
+
+    def only_osmesa(backend: str, timeout: float = 0.0) -> gl.GLInfo:
+        if backend == "egl":
+            raise gl.GLProbeError("no egl library here")
+        return gl.GLInfo(backend, "llvmpipe")
+
+    isolated.setattr(gl, "probe_backend", only_osmesa)
+    assert gl.select().backend == "osmesa"
+
+
 def test_a_requested_backend_that_fails_is_not_replaced_and_keeps_the_cause(
         isolated: pytest.MonkeyPatch) -> None:
     tried: list[str] = []

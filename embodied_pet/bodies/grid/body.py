@@ -16,9 +16,9 @@ from embodied_pet.bodies.grid.world import Cell, GridLayout, GridWorld
 from embodied_pet.core.needs import Need
 from embodied_pet.core.outcomes import Amplitude, Result, Vector, change_of
 from embodied_pet.core.primitives import Primitive, bind
+from embodied_pet.skills.movement import PRIMITIVE_AXES as _AXIS
 from embodied_pet.skills.pet import PRIMITIVES
 
-_AXIS = {"p3": (1, 0), "p4": (-1, 0), "p5": (0, 1), "p6": (0, -1)}
 _RESULTS = (Result(0), Result(1))
 _VECTORS = {(dx, dy): Vector(dx, dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)}
 

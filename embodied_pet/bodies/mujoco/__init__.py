@@ -8,5 +8,6 @@ backend properly (EGL, then OSMesa); call it first to render.
 import os as _os
 import sys as _sys
 
-if "mujoco" not in _sys.modules:
-    _os.environ.setdefault("MUJOCO_GL", "egl")
+if "mujoco" not in _sys.modules and not _os.environ.get("MUJOCO_GL"):
+    _os.environ["MUJOCO_GL"] = "egl"
+    _os.environ["EMBODIED_PET_GL_DEFAULT"] = "egl"  # not the user's choice: gl.select may change it

@@ -36,9 +36,10 @@ from embodied_pet.bodies.mujoco.settings import MujocoSettings
 from embodied_pet.core.needs import Need
 from embodied_pet.core.outcomes import Amplitude, Result, Vector, change_of
 from embodied_pet.core.primitives import Primitive, bind
+from embodied_pet.errors import ConfigError
+from embodied_pet.skills.movement import PRIMITIVE_AXES as AXES
 from embodied_pet.skills.pet import PRIMITIVES
 
-AXES = {"p3": (1, 0), "p4": (-1, 0), "p5": (0, 1), "p6": (0, -1)}
 _RESULTS = (Result(0), Result(1))
 
 
@@ -86,16 +87,18 @@ class MujocoBody:
         self._d = self.physics.data.ptr
         dt = float(m.opt.timestep)
         self.steps_per_tick = steps = round(s.tick_seconds / dt)
-        if steps % s.control_substeps:
-            raise ValueError(
-                f"mujoco.tick_seconds ({s.tick_seconds}) must be a multiple of control_substeps "
-                f"({s.control_substeps}) physics steps of {dt} s")
+        if steps < s.control_substeps or steps % s.control_substeps:
+            raise ConfigError(
+                f"mujoco.tick_seconds ({s.tick_seconds}) must be a positive multiple of "
+                f"control_substeps ({s.control_substeps}) physics steps of {dt} s, "
+                f"e.g. {s.control_substeps * dt * 25:g}")
         self._controls = steps // s.control_substeps
         self._resolve(m)
         self._docks = [tuple(p) for p in self.physics.dock_positions().tolist()]
         self.battery = Battery(s.battery)
-        if own_start and spec.start_hunger is not None:
+        if own_start and spec.start_hunger is not None:  # a scenario's start state wins
             self.battery.soc = 1.0 - spec.start_hunger
+        self.start_soc = self.battery.soc
         self.needs = {"hunger": Need("hunger", self.battery.hunger),
                       "play": Need("play", s.initial_play)}
         self.tick_count = 0
@@ -190,6 +193,7 @@ class MujocoBody:
                 "obstacles": [{"center": list(o.center), "half_size": list(o.half_size)}
                               for o in sp.obstacles],
                 "pet_start": list(sp.pet_start), "ball_start": list(sp.ball),
+                "start_soc": self.start_soc,
                 "timestep": float(self._m.opt.timestep), "mujoco": mujoco.__version__,
                 "settings": self.settings.to_dict()}
 

@@ -4,7 +4,7 @@
 MuJoCo's velocity actuator, at the physics rate): yaw rate proportional to the heading error,
 forward speed falling with the error's cosine to zero at ``turn_in_place`` (turn in place beyond).
 
-Bumper reflex (run by the body, which holds its state across control periods): the round
+Bumper reflex (``Drive`` holds its state across the control periods of a tick): the round
 chassis turns freely on the spot, but the bumper's corners and the wheels reach further out. A
 pet that drove its bumper against a wall can therefore not turn away without scraping along the
 wall (it turns slowly, if at all, and stalls when it drives on). When the bumper touches something

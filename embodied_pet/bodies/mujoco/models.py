@@ -43,7 +43,11 @@ def model_dir() -> Path:
     """
     candidates: list[Path] = []
     if os.environ.get(MODELS_ENV):
-        candidates.append(Path(os.environ[MODELS_ENV]))
+        chosen = Path(os.environ[MODELS_ENV])
+        if not (chosen / "scene.xml").is_file():
+            raise FileNotFoundError(f"${MODELS_ENV} is {str(chosen)!r}, which holds no scene.xml; "
+                                    f"point it at a folder with pet.xml, room.xml, scene.xml or unset it")
+        return chosen
     try:
         candidates.append(Path(str(importlib.resources.files("embodied_pet") / "models")))
     except (ModuleNotFoundError, TypeError):  # pragma: no cover - only for broken installs

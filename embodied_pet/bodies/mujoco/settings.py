@@ -78,6 +78,9 @@ class MujocoSettings:
                 f"mujoco.control_substeps must be an integer >= 1, got {self.control_substeps!r}")
         if not 0.0 <= self.initial_play <= 1.0:
             raise ConfigError(f"mujoco.initial_play must be in [0, 1], got {self.initial_play!r}")
+        for name in ("play_per_idle_tick", "play_per_playing_tick"):
+            if not -1.0 <= getattr(self, name) <= 1.0:
+                raise ConfigError(f"mujoco.{name} must be in [-1, 1], got {getattr(self, name)!r}")
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
@@ -89,6 +92,7 @@ class MujocoSettings:
         unknown = sorted(set(data) - known)
         if unknown:
             raise ConfigError(f"unknown mujoco fields {unknown}; valid fields: {sorted(known)}")
+        _check_numbers(cls(), data, "mujoco.")
         values = dict(data)
         try:
             for name, kind in (("controller", ControllerConfig), ("battery", BatteryConfig)):
@@ -97,3 +101,24 @@ class MujocoSettings:
             return cls(**values)
         except (TypeError, ValueError) as exc:
             raise ConfigError(str(exc)) from None
+
+
+def _check_numbers(defaults: object, data: dict[str, Any], where: str) -> None:
+    """Every value whose default is a number must be one (an integer where the default is)."""
+    for name, value in data.items():
+        default = getattr(defaults, name, None)
+        if dataclasses.is_dataclass(default):
+            if not isinstance(value, dict):
+                raise ConfigError(f"{where}{name} must be an object, got {value!r}")
+            known = {f.name for f in dataclasses.fields(default)}
+            unknown = sorted(set(value) - known)
+            if unknown:
+                raise ConfigError(f"unknown {where}{name} fields {unknown}; valid: {sorted(known)}")
+            _check_numbers(default, value, f"{where}{name}.")
+        elif isinstance(default, (int, float)) and not isinstance(default, bool):
+            kinds = (int,) if isinstance(default, int) else (int, float)
+            ok = isinstance(value, kinds) and not isinstance(value, bool) and math.isfinite(value)
+            if not ok:
+                kind = "an integer" if kinds == (int,) else "a number"
+                raise ConfigError(f"{where}{name} must be {kind}, got {value!r}")
+
