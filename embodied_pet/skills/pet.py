@@ -31,8 +31,6 @@ PRIMITIVES: dict[str, PrimitiveSpec] = {
     )
 }
 
-NEEDS = ("hunger", "play")
-
 S3 = MovementStep("S3")
 
 S2 = Step(

@@ -8,8 +8,10 @@ FORBIDDEN = ("mujoco", "dm_control", "rerun", "imageio", "matplotlib")
 
 def test_core_and_skills_import_no_engine_renderer_or_recorder():
     code = (
-        "import sys, embodied_pet.core, embodied_pet.skills\n"
-        "import embodied_pet.core.agent, embodied_pet.core.display, embodied_pet.skills.pet\n"
+        "import importlib, pkgutil, sys, embodied_pet.core, embodied_pet.skills\n"
+        "for pkg in (embodied_pet.core, embodied_pet.skills):\n"
+        "    for info in pkgutil.walk_packages(pkg.__path__, pkg.__name__ + '.'):\n"
+        "        importlib.import_module(info.name)\n"
         f"bad = [m for m in sys.modules if m.split('.')[0] in {FORBIDDEN!r}]\n"
         "print(','.join(bad))\n"
     )

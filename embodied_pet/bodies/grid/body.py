@@ -178,10 +178,6 @@ class GridBody:
     def _food_smell(self) -> float:
         return self.world.smell(self.world.food_distance, self.cell)
 
-    def toy_smell(self) -> float:
-        """Smell of the toy at the agent's cell."""
-        return self.world.smell(self.world.toy_distance(self.toy), self.cell)
-
     def _food_direction(self) -> Vector:
         v = self._cache.get("p7")
         if v is None:

@@ -121,12 +121,9 @@ class MujocoBody:
         s = self.settings
         self._pet_q = int(m.jnt_qposadr[m.joint("pet_root").id])
         self._ball_q = int(m.jnt_qposadr[m.joint("ball_root").id])
-        self._ball_geom = int(m.geom("ball").id)
         self._warning_numbers = self._d.warning.number
-        bodies = [m.body(n).id for n in ("pet", "left_wheel", "right_wheel")]
-        self._pet_geoms = frozenset(np.flatnonzero(np.isin(m.geom_bodyid, bodies)).tolist())
         self.drive = Drive(s.controller, m, self._d, mujoco.mj_step, s.control_substeps,
-                           self._controls, s.aligned, self._ball_contact)
+                           self._controls, s.aligned, self.physics.pet_ball_contact)
 
     @classmethod
     def from_config(cls, cfg: dict[str, Any]) -> MujocoBody:
@@ -155,7 +152,7 @@ class MujocoBody:
             work = travel = ex = ey = mx = my = 0.0
             self.drive.stop()
             self.drive.step(self._m, self._d, self.steps_per_tick)
-            touched = self._ball_contact()
+            touched = self.physics.pet_ball_contact()
         self._check_health()
         least = s.min_expected_progress / (1.4142135623730951 if cx and cy else 1.0)  # per axis
         for sym, (ax, ay) in AXES.items():
@@ -214,14 +211,6 @@ class MujocoBody:
             self._command[0] = axis[0]
         if axis[1]:
             self._command[1] = axis[1]
-
-    def _ball_contact(self) -> bool:
-        """Whether any geom of the pet touches the ball now."""
-        ball, pet = self._ball_geom, self._pet_geoms
-        for a, b in self._d.contact.geom.tolist():
-            if (a == ball and b in pet) or (b == ball and a in pet):
-                return True
-        return False
 
     def _sample(self, noses: list[list[float]], sources: list[tuple[float, float]],
                 reach: float) -> list[float]:

@@ -129,21 +129,6 @@ class PetPhysics(mjcf.Physics):
         """Returns the normal force on the front bumper in N (the `bumper_touch` sensor)."""
         return float(self._sensordata[self._s_touch][0])
 
-    def wheel_power(self) -> float:
-        """Returns the drive's mechanical power in W: sum of |force * velocity| of both actuators.
-
-        A stalled drive (pushing a wall without wheel slip) does almost no mechanical work.
-        """
-        a = self._act
-        return float(np.abs(self._act_force[a] * self._act_vel[a]).sum())
-
-    def motor_power(self) -> float:
-        """Returns the power the drive motors deliver in W: the positive part of force * velocity
-        for each actuator (braking is not charged to the battery)."""
-        a = self._act
-        p = self._act_force[a] * self._act_vel[a]
-        return float(p[p > 0.0].sum())
-
     # --- ball and docks ----------------------------------------------------------------------
 
     def ball_position(self) -> tuple[float, float]:
