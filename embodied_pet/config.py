@@ -15,6 +15,7 @@ from typing import Any
 
 from embodied_pet.core.arbiter import TriggerPolicy
 from embodied_pet.errors import ConfigError, check_one_of
+from embodied_pet.gl import BACKENDS
 
 __all__ = ["DEFAULTS", "ConfigError", "defaults", "load", "merge", "policies", "validate"]
 
@@ -25,26 +26,11 @@ DEFAULTS: dict[str, Any] = {
     "body": "mujoco",
     "ticks": 2000,
     "seed": 0,
-    "arbiter": {
-        "hunger_on": 0.7,
-        "hunger_off": 0.0,
-        "hunger_yields_below": 0.2,
-        "play_on": 0.8,
-        "play_requires_hunger_below": 0.2,
-        "play_off": None,
-    },
+    "arbiter": {},  # the paper's policies, below
     "heading_tolerance_deg": 30.0,
     "trace_detail": True,
-    "grid": {
-        "layout": "open",
-        "hunger_per_move": 0.01,
-        "hunger_per_eating_tick": -0.1,
-        "play_per_idle_tick": 0.05,
-        "play_per_playing_tick": -0.1,
-        "initial_hunger": 0.0,
-        "initial_play": 0.0,
-    },
-    "mujoco": {},  # filled from MujocoSettings below
+    "grid": {},  # the layout and GridRates' defaults (the paper's rates), below
+    "mujoco": {},  # MujocoSettings' defaults, below
     "record": {
         "video": True,
         "camera": "overview",
@@ -59,10 +45,11 @@ DEFAULTS: dict[str, Any] = {
 }
 
 CAMERAS = ("overview", "chase", "follow")
+"""The pet scene's cameras (models/scene.xml, pet.xml)."""
 MIN_SIZE = (320, 240)
 MAX_SIZE = (1920, 1080)
 QUALITIES = ("fast", "balanced", "high")
-GL_BACKENDS = ("egl", "osmesa")
+GL_BACKENDS = BACKENDS
 
 
 def defaults() -> dict[str, Any]:
@@ -195,10 +182,22 @@ def policies(cfg: dict[str, Any]) -> tuple[TriggerPolicy, TriggerPolicy]:
     return hunger, play
 
 
-def _mujoco_defaults() -> dict[str, Any]:
+def _body_defaults() -> None:
+    """Fill DEFAULTS from the one place each default lives (the paper's values)."""
+    import dataclasses
+
+    from embodied_pet.bodies.grid.body import GridRates
     from embodied_pet.bodies.mujoco.settings import MujocoSettings
+    from embodied_pet.core.arbiter import paper_policies
 
-    return MujocoSettings().to_dict()
+    hunger, play = paper_policies()
+    DEFAULTS["arbiter"] = {
+        "hunger_on": hunger.on_above, "hunger_off": hunger.off_at,
+        "hunger_yields_below": hunger.yields_below, "play_on": play.on_above,
+        "play_requires_hunger_below": play.requires_below["hunger"], "play_off": play.off_at,
+    }
+    DEFAULTS["grid"] = {"layout": "open", **dataclasses.asdict(GridRates())}
+    DEFAULTS["mujoco"] = MujocoSettings().to_dict()
 
 
-DEFAULTS["mujoco"] = _mujoco_defaults()
+_body_defaults()

@@ -121,7 +121,9 @@ def recorders_for(cfg: dict[str, Any]) -> list[Recorder]:
         from embodied_pet.record.rerun_log import RerunRecorder
 
         frames = video.latest_frame if (video is not None and rec["rerun_images"]) else None
-        out.append(RerunRecorder(images=rec["rerun_images"], frame_source=frames))
+        every = rec["video_every"]  # an image on ticks the video rendered, about every 10 ticks
+        out.append(RerunRecorder(images=rec["rerun_images"], frame_source=frames,
+                                 image_every=every * max(1, round(10 / every))))
     return out
 
 

@@ -11,10 +11,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
+from embodied_pet.record.colours import hex_colour
 from embodied_pet.record.episode import EpisodeTable
 
-EAT_COLOUR = "#7b2cbf"
-PLAY_COLOUR = "#d62828"
+EAT_COLOUR = hex_colour("hunger")
+PLAY_COLOUR = hex_colour("play")
 
 
 def fig4_needs(table: EpisodeTable, thresholds: dict[str, Sequence[float]], path: Path,

@@ -17,7 +17,7 @@ import numpy as np
 
 from embodied_pet import gl
 from embodied_pet.errors import check_one_of
-from embodied_pet.record.hud import NEED_COLOURS
+from embodied_pet.record.colours import NEED_COLOURS
 
 EAT, PLAY = NEED_COLOURS["hunger"], NEED_COLOURS["play"]
 

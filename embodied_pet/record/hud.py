@@ -16,9 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
-NEED_COLOURS: dict[str, tuple[int, int, int]] = {"hunger": (0x7B, 0x2C, 0xBF),
-                                                 "play": (0xD6, 0x28, 0x28)}
-"""RGB of each need, the same as the figures' EAT_COLOUR and PLAY_COLOUR."""
+from embodied_pet.record.colours import NEED_COLOURS
 
 NEED_ORDER = ("hunger", "play")
 TEXT = (240, 240, 240)

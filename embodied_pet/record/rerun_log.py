@@ -25,6 +25,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 from rerun.components import FillMode, InterpolationMode
 
+from embodied_pet.record.colours import NEED_COLOURS
 from embodied_pet.record.rerun_scene import Scene, for_body, split_poses
 
 APPLICATION_ID = "embodied_pet"
@@ -32,7 +33,6 @@ FrameSource = Callable[[], np.ndarray | None]
 L = rr.TextLogLevel
 EVENT_LEVELS = {"conflict": L.WARN, "adaptation": L.INFO, "step_failed": L.ERROR,
                 "process_on": L.INFO, "process_off": L.INFO}
-NEED_COLOURS = {"hunger": (123, 44, 191), "play": (214, 40, 40)}  # as in the paper's figures
 SOLID = FillMode.Solid
 
 

@@ -15,12 +15,13 @@ from typing import Any
 
 import numpy as np
 
+from embodied_pet.config import CAMERAS
 from embodied_pet.errors import check_one_of
 from embodied_pet.record.frames import QUALITIES, GridFrames, MujocoFrames
 from embodied_pet.record.hud import HudState, draw_hud, layout
 from embodied_pet.record.video import VideoWriter, check_encoder, check_size
 
-PET_CAMERAS = ("overview", "chase", "follow")
+PET_CAMERAS = CAMERAS
 """Cameras of the MuJoCo pet's scene (the model is checked again when the recorder starts)."""
 
 VIDEO_NAME = "video.mp4"

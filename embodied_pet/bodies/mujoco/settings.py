@@ -12,9 +12,10 @@ from typing import Any
 
 from embodied_pet.bodies.mujoco.battery import BatteryConfig
 from embodied_pet.bodies.mujoco.controller import ControllerConfig
+from embodied_pet.bodies.mujoco.rooms import ROOM_VARIANTS
 from embodied_pet.errors import ConfigError, check_one_of
 
-ROOMS = ("default", "blocked", "three_docks", "small")
+ROOMS = tuple(ROOM_VARIANTS)
 STARTS = ("auto", "random", "room")
 
 

@@ -1,0 +1,111 @@
+"""Rooms for the MuJoCo pet: what a room holds (size, docks, obstacles, ball, start) and the named
+variants. Plain data with no engine import, so a configuration can be checked before MuJoCo loads;
+``models.build_scene`` turns a RoomSpec into MJCF.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+DOCK_RADIUS = 0.3
+"""Radius of a dock's charging zone in m (the `dock_N_zone` site in room.xml)."""
+
+WALL_HEIGHT = 0.25
+WALL_THICKNESS = 0.05
+BALL_RADIUS = 0.08
+PET_REST_HEIGHT = 0.04
+"""Height of the pet's body frame (the axle centre) above the floor when resting, in m."""
+
+
+def _check_inside(what: str, xy: tuple[float, float], half: tuple[float, float],
+                  margin: float, size: tuple[float, float]) -> None:
+    lim_x, lim_y = half[0] - margin, half[1] - margin
+    if not (abs(xy[0]) <= lim_x and abs(xy[1]) <= lim_y):
+        raise ValueError(
+            f"{what} at ({xy[0]:g}, {xy[1]:g}) is outside the {size[0]:g} x {size[1]:g} m room: "
+            f"x must lie in [{-lim_x:g}, {lim_x:g}] and y in [{-lim_y:g}, {lim_y:g}]"
+            + (f" ({margin:g} m from the walls)" if margin else ""))
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A box standing on the floor inside the room.
+
+    Attributes:
+        center: (x, y) of the box centre in m.
+        half_size: (hx, hy) half extents along x and y in m, both > 0.
+        height: full height in m, > 0.
+    """
+
+    center: tuple[float, float]
+    half_size: tuple[float, float]
+    height: float = 0.25
+
+    def __post_init__(self) -> None:
+        if min(self.half_size) <= 0:
+            raise ValueError(f"obstacle half_size {self.half_size} must be > 0 along x and y")
+        if self.height <= 0:
+            raise ValueError(f"obstacle height {self.height:g} must be > 0")
+
+
+@dataclass(frozen=True)
+class RoomSpec:
+    """What a room looks like: its size, docks, obstacles, ball and where the pet starts.
+
+    Attributes:
+        size: (width along x, depth along y) in m, both > 0.
+        docks: (x, y) of each food dock; at least one, each charging zone inside the room.
+        obstacles: interior boxes.
+        ball: (x, y) of the ball at the start.
+        pet_start: (x, y, heading) of the pet at the start; heading in rad, 0 faces +x.
+        start_hunger: the hunger the pet starts with in this room's own start state (a scenario
+            such as the blocked path starts hungry); None: the battery's configured charge.
+    """
+
+    size: tuple[float, float] = (4.0, 4.0)
+    docks: tuple[tuple[float, float], ...] = ((-1.3, -1.5), (1.3, -1.5))
+    obstacles: tuple[Obstacle, ...] = ()
+    ball: tuple[float, float] = (0.0, 1.0)
+    pet_start: tuple[float, float, float] = field(default=(0.0, 0.0, 0.0))
+    start_hunger: float | None = None
+
+    def __post_init__(self) -> None:
+        if len(self.size) != 2 or min(self.size) <= 0:
+            raise ValueError(f"room size {self.size} must be two lengths > 0 (m)")
+        if not self.docks:
+            raise ValueError("a room needs at least one dock; got docks=()")
+        half = (self.size[0] / 2, self.size[1] / 2)
+        for i, dock in enumerate(self.docks):
+            _check_inside(f"dock {i}", dock, half, DOCK_RADIUS, self.size)
+        for i, obstacle in enumerate(self.obstacles):
+            _check_inside(f"obstacle {i}", obstacle.center, half, 0.0, self.size)
+        _check_inside("ball", self.ball, half, BALL_RADIUS, self.size)
+        _check_inside("pet start", self.pet_start[:2], half, 0.12, self.size)
+
+
+ROOM_VARIANTS: dict[str, RoomSpec] = {
+    "default": RoomSpec(),
+    # A wall-like obstacle across the straight line from the start to the nearest dock (dock 0);
+    # the way around is east of it (the gap to the west wall is 0.1 m, too narrow for the pet).
+    "blocked": RoomSpec(
+        obstacles=(Obstacle(center=(-1.3, -0.6), half_size=(0.6, 0.05)),),
+        pet_start=(-1.3, 0.3, -math.pi / 2),
+        start_hunger=0.75,
+    ),
+    "three_docks": RoomSpec(docks=((-1.3, -1.5), (1.3, -1.5), (1.4, 1.3))),
+    "small": RoomSpec(size=(3.0, 3.0), docks=((-0.9, -0.9), (0.9, -0.9)), ball=(0.0, 0.7)),
+}
+
+
+def room_variant(name: str) -> RoomSpec:
+    """Returns the named room variant.
+
+    Raises:
+        ValueError: for an unknown name; the message lists the valid names.
+    """
+    try:
+        return ROOM_VARIANTS[name]
+    except KeyError:
+        raise ValueError(
+            f"unknown room variant {name!r}; valid: {', '.join(sorted(ROOM_VARIANTS))}") from None
