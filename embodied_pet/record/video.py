@@ -24,6 +24,8 @@ PRESETS = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "sl
            "veryslow")
 """libx264 speed presets, fastest first."""
 
+ENCODER_NICE = 10
+"""How much lower than the renderer the encoder runs (Linux thread niceness)."""
 MACRO_BLOCK = 16
 """Width and height must be multiples of this (H.264 macroblocks; no silent rescaling)."""
 
@@ -119,14 +121,34 @@ class VideoWriter:
             str(self.tmp), self.size, fps=fps, codec="libx264", pix_fmt_in="rgb24",
             pix_fmt_out="yuv420p", quality=None, macro_block_size=MACRO_BLOCK,
             ffmpeg_log_level="error", output_params=params)
-        self._gen.send(None)  # starts ffmpeg
-        self._thread = threading.Thread(target=self._encode, name=f"video:{self.path.name}",
-                                        daemon=True)
+        started = threading.Event()
+        self._thread = threading.Thread(target=self._encode, args=(started,),
+                                        name=f"video:{self.path.name}", daemon=True)
         self._thread.start()
+        started.wait()
+        if self._error is not None:
+            self._thread.join()
+            raise self._error
 
     # -- the encoder thread -------------------------------------------------------------------
-    def _encode(self) -> None:
+    def _encode(self, started: threading.Event) -> None:
         gen = self._gen
+        try:
+            # Encoding yields to rendering: ffmpeg, started from this thread, inherits a lower
+            # priority, so on a busy machine it takes the cycles the renderer leaves idle.
+            if hasattr(os, "setpriority"):
+                try:
+                    tid = threading.get_native_id()
+                    nice = os.getpriority(os.PRIO_PROCESS, tid) + ENCODER_NICE
+                    os.setpriority(os.PRIO_PROCESS, tid, min(19, nice))
+                except OSError:
+                    pass
+            gen.send(None)  # starts ffmpeg
+        except BaseException as err:  # noqa: BLE001 - re-raised in the caller
+            self._error = err
+            return
+        finally:
+            started.set()
         while True:
             frame = self._queue.get()
             if frame is _STOP:
