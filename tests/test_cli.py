@@ -53,23 +53,6 @@ def test_bad_input_exits_2_with_one_line_and_no_folder(tmp_path, args, field):
     assert not out.exists()
 
 
-@pytest.mark.parametrize("content,field", [
-    ('{"arbiter": {"hunger_on": 1.5}}', "arbiter.hunger_on"),
-    ('{"arbiter": {"hunger_on": 0.1, "hunger_off": 0.3}}', "hunger_off"),
-    ('{"arbiter": {"hungry": 1}}', "hungry"),
-    ("{not json", "not valid JSON"),
-    ("[1, 2]", "JSON object"),
-])
-def test_a_bad_config_file_exits_2_naming_the_field(tmp_path, content, field):
-    path = tmp_path / "cfg.json"
-    path.write_text(content)
-    out = tmp_path / "run"
-    res = cli("run", "--body", "grid", "--config", str(path), "--out", str(out))
-    assert res.returncode == 2 and field in res.stderr and "Traceback" not in res.stderr
-    assert len(res.stderr.strip().splitlines()) == 1
-    assert not out.exists()
-
-
 def test_an_unknown_gl_backend_exits_2_listing_the_valid_ones_and_writes_nothing(tmp_path):
     out = tmp_path / "run"
     env = {**os.environ, "MUJOCO_GL": "bogus"}
@@ -121,19 +104,26 @@ def test_a_runs_config_json_reruns_the_same_episode(tmp_path):
     assert (first / "episode.csv").read_text() == (second / "episode.csv").read_text()
 
 
-@pytest.mark.parametrize("content,field", [
-    ('{"mujoco": {"tick_seconds": 0.25}}', "tick_seconds"),
-    ('{"mujoco": {"battery": {"initial_soc": "x"}}}', "mujoco.battery.initial_soc"),
-    ('{"mujoco": {"play_per_idle_tick": "x"}}', "play_per_idle_tick"),
-    ('{"trace_detail": "false"}', "trace_detail"),
+@pytest.mark.parametrize("body,content,field", [
+    ("grid", '{"arbiter": {"hunger_on": 1.5}}', "arbiter.hunger_on"),
+    ("grid", '{"arbiter": {"hunger_on": 0.1, "hunger_off": 0.3}}', "hunger_off"),
+    ("grid", '{"arbiter": {"hungry": 1}}', "hungry"),
+    ("grid", "{not json", "not valid JSON"),
+    ("grid", "[1, 2]", "JSON object"),
+    ("grid", '{"trace_detail": "false"}', "trace_detail"),
+    ("mujoco", '{"mujoco": {"tick_seconds": 0.25}}', "tick_seconds"),
+    ("mujoco", '{"mujoco": {"battery": {"initial_soc": "x"}}}', "mujoco.battery.initial_soc"),
+    ("mujoco", '{"mujoco": {"play_per_idle_tick": "x"}}', "play_per_idle_tick"),
 ])
-def test_bad_mujoco_settings_exit_2_naming_the_field(tmp_path, content, field):
+def test_a_bad_config_file_exits_2_naming_the_field(tmp_path, body, content, field):
     path = tmp_path / "cfg.json"
     path.write_text(content)
-    res = cli("run", "--config", str(path), "--ticks", "3", "--out", str(tmp_path / "run"),
+    out = tmp_path / "run"
+    res = cli("run", "--body", body, "--config", str(path), "--ticks", "3", "--out", str(out),
               "--no-video", "--no-rerun", "--quiet")
     assert res.returncode == 2 and field in res.stderr and "Traceback" not in res.stderr
-    assert not (tmp_path / "run").exists()
+    assert len(res.stderr.strip().splitlines()) == 1
+    assert not out.exists()
 
 
 def test_a_failing_run_leaves_no_run_folder_behind(tmp_path):

@@ -99,8 +99,7 @@ class MujocoBody:
         if own_start and spec.start_hunger is not None:  # a scenario's start state wins
             self.battery.soc = 1.0 - spec.start_hunger
         self.start_soc = self.battery.soc
-        self.needs = {"hunger": Need("hunger", self.battery.hunger),
-                      "play": Need("play", s.initial_play)}
+        self.needs = {"play": Need("play", s.initial_play)}
         self.tick_count = 0
         self.drive_joules = 0.0  # energy the drive has drawn so far (for calibration)
         self.activity = "idle"
@@ -132,7 +131,8 @@ class MujocoBody:
 
     # -- the Body protocol ------------------------------------------------------------------
     def need(self, name: str) -> float:
-        return self.needs[name].value
+        """hunger = 1 - state of charge; the other needs are kept here."""
+        return self.battery.hunger if name == "hunger" else self.needs[name].value
 
     @property
     def time(self) -> float:
@@ -166,7 +166,6 @@ class MujocoBody:
         docked = self._p1.value >= odor.MAX_ODOR
         self.drive_joules += self.battery.drive_energy(work, travel)
         self.battery.tick(work, travel, s.tick_seconds, docked)
-        self.needs["hunger"].value = self.battery.hunger
         self.needs["play"].change(s.play_per_playing_tick if touched else s.play_per_idle_tick)
         self._p2 = change_of(self._p1.value - previous, s.change_dead_band)
         moved = math.hypot(x1 - x0, y1 - y0) > 0.02
