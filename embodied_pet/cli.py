@@ -10,6 +10,7 @@ from typing import Any, NoReturn
 
 from embodied_pet import config as config_mod
 from embodied_pet.config import ConfigError
+from embodied_pet.core.library import LibraryError
 
 EXIT_BAD_INPUT = 2
 
@@ -21,8 +22,13 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see --help)\n")
 
 
+LIBRARY_HELP = ("step library, 'module:attr' or 'path/to/file.py:attr' (default: the paper's pet, "
+                "embodied_pet.skills.pet:LIBRARY)")
+
+
 def _add_run_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--body", help="mujoco (default) or grid")
+    p.add_argument("--library", help=LIBRARY_HELP)
     p.add_argument("--ticks", type=int, help="number of agent ticks (default 2000)")
     p.add_argument("--seed", type=int, help="random seed (default 0)")
     p.add_argument("--out", type=Path, help="run folder (default runs/<body>-seed<seed>-<time>)")
@@ -52,13 +58,20 @@ def parser() -> argparse.ArgumentParser:
     p = _Parser(prog="embodied-pet", description=__doc__)
     sub = p.add_subparsers(dest="command", parser_class=_Parser)
     _add_run_options(sub.add_parser("run", help="run an episode and write its run folder"))
-    sub.add_parser("explain", help="print the hunger and play step hierarchies as trees")
+    explain = sub.add_parser("explain", help="print the library's process paths (steps, goals, "
+                                             "anticipations, primitives) as trees")
+    explain.add_argument("--library", help=LIBRARY_HELP)
     return p
 
 
 def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
     """Defaults, then the config file, then the command-line options; validated."""
-    cfg = config_mod.load(args.config) if args.config else config_mod.defaults()
+    if args.config:
+        cfg = config_mod.load(args.config, args.library)
+    else:
+        cfg = config_mod.defaults(config_mod.load_library(args.library) if args.library else None)
+        if args.library:
+            cfg["library"] = args.library
     for key in ("body", "ticks", "seed"):
         value = getattr(args, key)
         if value is not None:
@@ -105,12 +118,12 @@ def _select_gl(cfg: dict[str, Any]) -> None:
             print(f"rendering with {info.backend}: {info.renderer}", file=sys.stderr)
 
 
-def _explain() -> int:
+def _explain(args: argparse.Namespace) -> int:
     from embodied_pet.core.display import render_tree
-    from embodied_pet.skills import pet
 
-    for process in pet.processes():
-        print(render_tree(process, pet.PRIMITIVES))
+    library = config_mod.load_library(args.library or config_mod.DEFAULT_LIBRARY)
+    for process in library.make_processes():
+        print(render_tree(process, library.primitives))
         print()
     return 0
 
@@ -150,9 +163,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
         if args.command == "explain":
-            return _explain()
+            return _explain(args)
         return _run(args)
-    except ConfigError as exc:
+    except (ConfigError, LibraryError) as exc:
         print(f"embodied-pet: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:

@@ -8,16 +8,31 @@ the allowed values.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import json
 import math
 from pathlib import Path
 from typing import Any
 
 from embodied_pet.core.arbiter import TriggerPolicy
+from embodied_pet.core.library import StepLibrary
 from embodied_pet.errors import ConfigError, check_one_of
 from embodied_pet.gl import BACKENDS
+from embodied_pet.libraries import DEFAULT_LIBRARY, load_library
 
-__all__ = ["DEFAULTS", "ConfigError", "defaults", "load", "merge", "policies", "validate"]
+__all__ = [
+    "DEFAULTS",
+    "DEFAULT_LIBRARY",
+    "ConfigError",
+    "defaults",
+    "library",
+    "load",
+    "load_library",
+    "merge",
+    "policies",
+    "read",
+    "validate",
+]
 
 
 BODIES = ("mujoco", "grid")
@@ -26,7 +41,8 @@ DEFAULTS: dict[str, Any] = {
     "body": "mujoco",
     "ticks": 2000,
     "seed": 0,
-    "arbiter": {},  # the paper's policies, below
+    "library": DEFAULT_LIBRARY,
+    "arbiter": {},  # the library's policies (the paper's), below
     "heading_tolerance_deg": 30.0,
     "trace_detail": True,
     "grid": {},  # the layout and GridRates' defaults (the paper's rates), below
@@ -52,9 +68,31 @@ QUALITIES = ("fast", "balanced", "high")
 GL_BACKENDS = BACKENDS
 
 
-def defaults() -> dict[str, Any]:
-    """A fresh copy of the default configuration."""
-    return copy.deepcopy(DEFAULTS)
+def defaults(lib: StepLibrary | None = None) -> dict[str, Any]:
+    """A fresh copy of the default configuration; with ``lib``, its policies as the arbiter's."""
+    cfg = copy.deepcopy(DEFAULTS)
+    if lib is not None:
+        cfg["arbiter"] = arbiter_fields(lib.policies)
+    return cfg
+
+
+def library(cfg: dict[str, Any]) -> StepLibrary:
+    """The step library a configuration names (``library``: ``module:attr`` or a file path)."""
+    return load_library(cfg.get("library", DEFAULT_LIBRARY))
+
+
+def arbiter_fields(policies: tuple[TriggerPolicy, ...]) -> dict[str, float | None]:
+    """The ``arbiter`` config section for ``policies``: ``<process>_on``, ``<process>_off``,
+    ``<process>_yields_below`` (where a policy yields) and ``<process>_requires_<need>_below``."""
+    out: dict[str, float | None] = {}
+    for p in policies:
+        out[f"{p.process}_on"] = p.on_above
+        out[f"{p.process}_off"] = p.off_at
+        if p.yields_below is not None:
+            out[f"{p.process}_yields_below"] = p.yields_below
+        for need, level in p.requires_below.items():
+            out[f"{p.process}_requires_{need}_below"] = level
+    return out
 
 
 def merge(base: dict[str, Any], override: dict[str, Any], where: str = "") -> dict[str, Any]:
@@ -73,8 +111,8 @@ def merge(base: dict[str, Any], override: dict[str, Any], where: str = "") -> di
     return out
 
 
-def load(path: str | Path) -> dict[str, Any]:
-    """Read a JSON config file (fields as in :data:`DEFAULTS`, all optional) over the defaults."""
+def read(path: str | Path) -> dict[str, Any]:
+    """The fields a JSON config file sets (a run's ``config.json``: the configuration it ran)."""
     p = Path(path)
     try:
         data = json.loads(p.read_text())
@@ -88,7 +126,16 @@ def load(path: str | Path) -> dict[str, Any]:
         raise ConfigError(f"config file {str(p)!r} must hold a JSON object, got {type(data).__name__}")
     if isinstance(data.get("config"), dict) and "versions" in data:
         data = data["config"]  # a run's config.json: run it again
-    return merge(DEFAULTS, data)
+    return data
+
+
+def load(path: str | Path, library_name: str | None = None) -> dict[str, Any]:
+    """A config file (fields as in :data:`DEFAULTS`, all optional) over the defaults of its
+    library (``library_name`` when given, else the file's ``library``, else the default)."""
+    data = read(path)
+    name = library_name or data.get("library") or DEFAULT_LIBRARY
+    data = {**data, "library": name}
+    return merge(defaults(load_library(name) if isinstance(name, str) else None), data)
 
 
 def _number(cfg: dict[str, Any], key: str, where: str, lo: float, hi: float,
@@ -113,12 +160,20 @@ def validate(cfg: dict[str, Any]) -> dict[str, Any]:
     check_one_of("body", cfg["body"], BODIES)
     _integer(cfg, "ticks", 1)
     _integer(cfg, "seed", 0)
+    lib = library(cfg)
     arb = cfg["arbiter"]
-    for key in ("hunger_on", "hunger_off", "hunger_yields_below", "play_on",
-                "play_requires_hunger_below"):
-        _number(arb, key, "arbiter.", 0.0, 1.0)
-    _number(arb, "play_off", "arbiter.", 0.0, 1.0, allow_none=True)
-    for on, off in (("hunger_on", "hunger_off"), ("play_on", "play_off")):
+    expected = arbiter_fields(lib.policies)
+    unknown = sorted(set(arb) - set(expected))
+    if unknown:
+        raise ConfigError(f"unknown arbiter fields {unknown} for library {lib.name!r}; valid "
+                          f"fields: {sorted(expected)}")
+    for key, default in expected.items():
+        if key not in arb:
+            raise ConfigError(f"arbiter.{key} is missing (library {lib.name!r}); the default is "
+                              f"{default!r}")
+        _number(arb, key, "arbiter.", 0.0, 1.0, allow_none=key.endswith("_off"))
+    for p in lib.policies:
+        on, off = f"{p.process}_on", f"{p.process}_off"
         if arb[off] is not None and arb[on] < arb[off]:
             raise ConfigError(
                 f"arbiter.{on} ({arb[on]}) must not be below arbiter.{off} ({arb[off]}): "
@@ -172,30 +227,23 @@ def _validate_record(rec: dict[str, Any]) -> None:
         raise ConfigError(f"record.video_every must be an integer >= 1, got {every!r}")
 
 
-def policies(cfg: dict[str, Any]) -> tuple[TriggerPolicy, TriggerPolicy]:
-    """The arbiter's policies from a validated configuration."""
+def policies(cfg: dict[str, Any]) -> tuple[TriggerPolicy, ...]:
+    """The arbiter's policies (the library's, with the configured levels) by priority."""
     arb = cfg["arbiter"]
-    hunger = TriggerPolicy("hunger", "hunger", on_above=arb["hunger_on"],
-                           off_at=arb["hunger_off"], yields_below=arb["hunger_yields_below"])
-    play = TriggerPolicy("play", "play", on_above=arb["play_on"], off_at=arb["play_off"],
-                         requires_below={"hunger": arb["play_requires_hunger_below"]})
-    return hunger, play
+    return tuple(
+        dataclasses.replace(
+            p, on_above=arb[f"{p.process}_on"], off_at=arb[f"{p.process}_off"],
+            yields_below=arb.get(f"{p.process}_yields_below"),
+            requires_below={n: arb[f"{p.process}_requires_{n}_below"] for n in p.requires_below})
+        for p in library(cfg).policies)
 
 
 def _body_defaults() -> None:
     """Fill DEFAULTS from the one place each default lives (the paper's values)."""
-    import dataclasses
-
     from embodied_pet.bodies.grid.body import GridRates
     from embodied_pet.bodies.mujoco.settings import MujocoSettings
-    from embodied_pet.core.arbiter import paper_policies
 
-    hunger, play = paper_policies()
-    DEFAULTS["arbiter"] = {
-        "hunger_on": hunger.on_above, "hunger_off": hunger.off_at,
-        "hunger_yields_below": hunger.yields_below, "play_on": play.on_above,
-        "play_requires_hunger_below": play.requires_below["hunger"], "play_off": play.off_at,
-    }
+    DEFAULTS["arbiter"] = arbiter_fields(load_library(DEFAULT_LIBRARY).policies)
     DEFAULTS["grid"] = {"layout": "open", **dataclasses.asdict(GridRates())}
     DEFAULTS["mujoco"] = MujocoSettings().to_dict()
 

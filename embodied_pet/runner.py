@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import platform
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -13,9 +14,9 @@ from embodied_pet.bodies.factory import make_body
 from embodied_pet.core.agent import Agent
 from embodied_pet.core.arbiter import Arbiter
 from embodied_pet.core.conditions import Tolerance
+from embodied_pet.core.library import StepLibrary
 from embodied_pet.core.trace import Trace
-from embodied_pet.record.episode import EpisodeTable, RunFolder
-from embodied_pet.skills import pet
+from embodied_pet.record.episode import EpisodeTable, RunFolder, columns
 
 
 class Recorder(Protocol):
@@ -32,11 +33,22 @@ class Episode:
     """Everything one run is made of."""
 
     config: dict[str, Any]
+    library: StepLibrary
     body: Any
     agent: Agent
     trace: Trace
     table: EpisodeTable
     summary: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def needs(self) -> tuple[str, ...]:
+        """The library's needs, in the order of the episode table's columns."""
+        return self.library.needs
+
+    @functools.cached_property
+    def process_names(self) -> tuple[str, ...]:
+        """The library's processes, in priority order of declaration."""
+        return tuple(p.name for p in self.library.processes)
 
     @property
     def thresholds(self) -> dict[str, list[float]]:
@@ -48,13 +60,21 @@ class Episode:
 
 
 def build(cfg: dict[str, Any], record_trace: bool = True) -> Episode:
-    """Body, agent and trace for a validated configuration."""
+    """Library, body, agent and trace for a validated configuration.
+
+    Raises:
+        LibraryError: the body lacks a primitive or a need the library uses.
+    """
+    library = config_mod.library(cfg)
     body = make_body(cfg)
+    library.check(body.primitives, body.need_names, cfg["body"])
     trace = Trace(enabled=record_trace, detail=cfg["trace_detail"])
     arbiter = Arbiter(config_mod.policies(cfg), trace)
-    agent = Agent(body, pet.processes(), arbiter, trace,
+    agent = Agent(body, library.make_processes(), arbiter, trace,
                   Tolerance(heading_deg=cfg["heading_tolerance_deg"]))
-    return Episode(cfg, body, agent, trace, EpisodeTable(body.extra_columns))
+    table = EpisodeTable(columns(library.needs, [p.name for p in library.processes],
+                                 body.extra_columns))
+    return Episode(cfg, library, body, agent, trace, table)
 
 
 def step(ep: Episode) -> None:
@@ -64,8 +84,9 @@ def step(ep: Episode) -> None:
     agent.tick()
     x, y, hx, hy = body.pose()
     active = agent.arbiter.active_process
-    ep.table.append((t, body.time, body.need("hunger"), body.need("play"), active == "hunger",
-                     active == "play", x, y, hx, hy, body.activity, agent.path, *body.extras()))
+    ep.table.append((t, body.time, *(body.need(n) for n in ep.needs),
+                     *(active == p for p in ep.process_names),
+                     x, y, hx, hy, body.activity, agent.path, *body.extras()))
 
 
 def run(cfg: dict[str, Any], out: str | Path, recorders: Sequence[Recorder] = (),

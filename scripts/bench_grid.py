@@ -12,6 +12,7 @@ import time
 from embodied_pet import config, runner
 from embodied_pet.bodies.grid.body import GridBody
 from embodied_pet.core.agent import Agent
+from embodied_pet.core.arbiter import Arbiter
 from embodied_pet.core.trace import Trace
 from embodied_pet.skills import pet
 
@@ -19,7 +20,7 @@ from embodied_pet.skills import pet
 def agent_rate(ticks: int, trace_on: bool, seed: int) -> float:
     body = GridBody(seed=seed)
     trace = Trace(enabled=trace_on)
-    agent = Agent(body, pet.processes(), pet.arbiter(trace), trace)
+    agent = Agent(body, pet.LIBRARY.make_processes(), Arbiter(pet.LIBRARY.policies, trace), trace)
     for _ in range(500):  # warm the toy-distance cache, as in a long run
         agent.tick()
     start = time.perf_counter()

@@ -14,10 +14,16 @@ from typing import Any, Self
 
 from embodied_pet.errors import ConfigError
 
-BASE_COLUMNS = (
-    "tick", "time", "hunger", "play", "hunger_active", "play_active",
-    "x", "y", "heading_x", "heading_y", "activity", "step",
-)
+POSE_COLUMNS = ("x", "y", "heading_x", "heading_y", "activity", "step")
+"""The columns after the needs and process states: the pose, the activity and the step path."""
+
+
+def columns(needs: Sequence[str], processes: Sequence[str],
+            extra: Sequence[str] = ()) -> tuple[str, ...]:
+    """``tick, time``, each need, ``<process>_active`` for each process, the pose columns, then
+    the body's own (the paper's pet: ``tick, time, hunger, play, hunger_active, play_active,
+    x, y, ...``)."""
+    return ("tick", "time", *needs, *(f"{p}_active" for p in processes), *POSE_COLUMNS, *extra)
 
 
 def _cell(value: Any) -> str:
@@ -32,11 +38,11 @@ class EpisodeTable:
     """Rows of an episode, kept in memory and written as CSV at the end.
 
     Args:
-        extra_columns: body-specific columns after the base ones (``ball_x``, ``soc``...).
+        columns: the column names (see :func:`columns`).
     """
 
-    def __init__(self, extra_columns: Sequence[str] = ()) -> None:
-        self.columns = BASE_COLUMNS + tuple(extra_columns)
+    def __init__(self, columns: Sequence[str]) -> None:
+        self.columns = tuple(columns)
         self.rows: list[tuple[Any, ...]] = []
 
     def append(self, row: tuple[Any, ...]) -> None:

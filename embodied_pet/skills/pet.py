@@ -1,18 +1,18 @@
 """The pet's step library: Table I's primitives and the process paths S0..S4, defined once.
 
 These objects are shared by every body: the grid pet and the MuJoCo pet run the very same steps;
-a body only binds the primitive symbols to its own sensors and actuators.
+a body only binds the primitive symbols to its own sensors and actuators. :data:`LIBRARY` is the
+default step library (``embodied_pet.skills.pet:LIBRARY``).
 """
 
 from __future__ import annotations
 
-from embodied_pet.core.arbiter import Arbiter, TriggerPolicy, paper_policies
+from embodied_pet.core.arbiter import paper_policies
 from embodied_pet.core.conditions import ANYTHING, Condition, Matches
+from embodied_pet.core.library import ProcessSpec, StepLibrary
 from embodied_pet.core.outcomes import Amplitude, Change
 from embodied_pet.core.primitives import PrimitiveSpec
-from embodied_pet.core.process import Process
 from embodied_pet.core.steps import Step
-from embodied_pet.core.trace import Trace
 from embodied_pet.skills.movement import MovementStep
 
 #: The paper's Table I.
@@ -76,12 +76,12 @@ S4 = Step(
 HUNGER_PATH = (S0,)
 PLAY_PATH = (S4,)
 
-
-def processes() -> tuple[Process, Process]:
-    """Fresh hunger and play processes (their adaptation logs start empty) over the shared steps."""
-    return Process("hunger", "hunger", HUNGER_PATH), Process("play", "play", PLAY_PATH)
-
-
-def arbiter(trace: Trace | None = None, policies: tuple[TriggerPolicy, ...] | None = None) -> Arbiter:
-    """The paper's arbiter (hunger before play) unless other policies are given."""
-    return Arbiter(policies or paper_policies(), trace)
+LIBRARY = StepLibrary(
+    name="pet",
+    primitives=PRIMITIVES,
+    processes=(ProcessSpec("hunger", "hunger", HUNGER_PATH, activity="eating"),
+               ProcessSpec("play", "play", PLAY_PATH, activity="playing")),
+    policies=paper_policies(),
+    description="the paper's pet: eat when hungry (S0..S3), play with the toy (S4, S3)",
+)
+"""The paper's pet (section III): the default step library."""

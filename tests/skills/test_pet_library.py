@@ -6,6 +6,7 @@ import re
 import embodied_pet
 from embodied_pet.bodies.grid.body import GridBody
 from embodied_pet.core.agent import Agent
+from embodied_pet.core.arbiter import Arbiter
 from embodied_pet.core.outcomes import Vector
 from embodied_pet.core.trace import Trace
 from embodied_pet.skills import pet
@@ -13,7 +14,7 @@ from embodied_pet.skills.movement import MovementStep, axis_signs
 
 
 def test_the_processes_use_the_library_step_objects():
-    hunger, play = pet.processes()
+    hunger, play = pet.LIBRARY.make_processes()
     assert hunger.path[0] is pet.S0 and play.path[0] is pet.S4
     assert pet.S2.child_for["p8"] is pet.S3 and pet.S4.child_for["p8"] is pet.S3
     assert [s.name for s in hunger.steps()] == ["S0", "S1", "S2", "S3"]
@@ -30,7 +31,7 @@ def test_a_run_leaves_the_shared_steps_unchanged():
     before = {s.name: (s.goal, s.anticipations) for s in (pet.S0, pet.S1, pet.S2, pet.S3, pet.S4)}
     body = GridBody(seed=0)
     trace = Trace()
-    agent = Agent(body, pet.processes(), pet.arbiter(trace), trace)
+    agent = Agent(body, pet.LIBRARY.make_processes(), Arbiter(pet.LIBRARY.policies, trace), trace)
     for _ in range(300):
         agent.tick()
     after = {s.name: (s.goal, s.anticipations) for s in (pet.S0, pet.S1, pet.S2, pet.S3, pet.S4)}

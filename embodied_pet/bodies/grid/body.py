@@ -51,6 +51,7 @@ class GridBody:
     """
 
     time_step = 1.0
+    need_names = ("hunger", "play")
 
     def __init__(self, layout: GridLayout | None = None, rates: GridRates | None = None,
                  seed: int = 0) -> None:

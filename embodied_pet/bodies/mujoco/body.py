@@ -70,6 +70,7 @@ class MujocoBody:
     """
 
     extra_columns = ("ball_x", "ball_y", "soc", "upright")
+    need_names = ("hunger", "play")
 
     def __init__(self, settings: MujocoSettings | None = None, seed: int = 0) -> None:
         self.settings = s = settings or MujocoSettings()

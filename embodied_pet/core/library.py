@@ -1,0 +1,148 @@
+"""Step libraries: the unit a user writes, runs and validates (its primitives, processes, policies).
+
+A :class:`StepLibrary` declares the primitives it needs (Table I specs), its processes (each a
+need answered by a process path of shared step objects) and the arbiter's trigger policies, by
+priority. Bodies know nothing of libraries: :meth:`StepLibrary.check` compares what a library
+needs with what a body provides and names the first thing missing.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+from embodied_pet.core.arbiter import TriggerPolicy
+from embodied_pet.core.primitives import PrimitiveSpec
+from embodied_pet.core.process import Process
+from embodied_pet.core.steps import Step
+
+
+class LibraryError(ValueError):
+    """A step library is inconsistent, or a body cannot run it; the message names the symbol."""
+
+
+@dataclass(frozen=True)
+class ProcessSpec:
+    """A process of a library: the need it answers and its process path.
+
+    Attributes:
+        name: the process's name (``hunger``).
+        need: the need it answers.
+        path: the steps of the process path, in order (shared step objects).
+        activity: the body's consummatory activity that serves the need (``eating``), used for
+            the process's efficiency; empty when the library names none.
+    """
+
+    name: str
+    need: str
+    path: tuple[Step, ...]
+    activity: str = ""
+
+    def make(self) -> Process:
+        """A fresh process (its adaptation log empty) over the shared steps."""
+        return Process(self.name, self.need, self.path)
+
+
+@dataclass(frozen=True)
+class StepLibrary:
+    """Primitives, processes and arbiter policies that together make an agent.
+
+    Args:
+        name: how errors and reports name the library.
+        primitives: symbol -> spec of every primitive the library's steps call.
+        processes: the processes, each bound to one need.
+        policies: one trigger policy per process, highest priority first.
+        description: one line on what the library does.
+
+    Raises:
+        LibraryError: a policy or a step names a process, primitive or need the library does not
+            declare, or two processes share a name.
+    """
+
+    name: str
+    primitives: Mapping[str, PrimitiveSpec]
+    processes: tuple[ProcessSpec, ...]
+    policies: tuple[TriggerPolicy, ...]
+    description: str = ""
+    _needs: tuple[str, ...] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        where = f"step library {self.name!r}"
+        names = [p.name for p in self.processes]
+        if not names:
+            raise LibraryError(f"{where} declares no process")
+        if len(set(names)) != len(names):
+            raise LibraryError(f"{where}: process names must be unique, got {names}")
+        for symbol, spec in self.primitives.items():
+            if spec.symbol != symbol:
+                raise LibraryError(f"{where}: primitive key {symbol!r} holds the spec of "
+                                   f"{spec.symbol!r}")
+        by_name = {p.name: p for p in self.processes}
+        for policy in self.policies:
+            process = by_name.get(policy.process)
+            if process is None:
+                raise LibraryError(f"{where}: policy for process {policy.process!r}, which the "
+                                   f"library does not declare (processes: {names})")
+            if process.need != policy.need:
+                raise LibraryError(f"{where}: policy {policy.process!r} watches need "
+                                   f"{policy.need!r} but the process answers {process.need!r}")
+        missing = [n for n in names if n not in {p.process for p in self.policies}]
+        if missing:
+            raise LibraryError(f"{where}: processes {missing} have no trigger policy")
+        needs = dict.fromkeys(p.need for p in self.processes)
+        for policy in self.policies:
+            needs.update(dict.fromkeys(policy.requires_below))
+        object.__setattr__(self, "_needs", tuple(needs))
+        known = set(self.primitives) | set(needs)
+        for step in self.steps():
+            for condition in (step.goal, *step.anticipations):
+                if condition.source not in known:
+                    raise LibraryError(
+                        f"{where}: step {step.name} reads {condition.source!r} "
+                        f"({condition.describe()}), which is neither a primitive of the library "
+                        f"({sorted(self.primitives)}) nor one of its needs ({list(needs)})")
+
+    @property
+    def needs(self) -> tuple[str, ...]:
+        """Every need the processes answer or the policies read, in declaration order."""
+        return self._needs
+
+    def make_processes(self) -> list[Process]:
+        """Fresh processes (empty adaptation logs) over the library's shared step objects."""
+        return [p.make() for p in self.processes]
+
+    def steps(self) -> list[Step]:
+        """Every step the processes use, depth first, each once."""
+        seen: dict[int, Step] = {}
+        for process in self.processes:
+            for top in process.path:
+                for step in top.walk():
+                    seen.setdefault(id(step), step)
+        return list(seen.values())
+
+    def check(self, primitives: Mapping[str, object], needs: Sequence[str], body: str) -> None:
+        """Raise LibraryError when the ``body`` lacks a primitive or a need the library uses.
+
+        Args:
+            primitives: the body's bound primitives by symbol (each with a ``spec``).
+            needs: the need signals the body provides.
+            body: the body's name, for the message.
+        """
+        for symbol, spec in self.primitives.items():
+            bound = primitives.get(symbol)
+            if bound is None:
+                raise LibraryError(
+                    f"step library {self.name!r} needs primitive {symbol} ({spec.experience}), "
+                    f"which the {body} body does not provide; it provides {sorted(primitives)}")
+            theirs = getattr(bound, "spec", None)
+            if theirs is not None and (theirs.outcome, theirs.motor) != (spec.outcome, spec.motor):
+                raise LibraryError(
+                    f"step library {self.name!r} needs primitive {symbol} as a "
+                    f"{'motor' if spec.motor else 'sensor'} with a {spec.outcome} outcome; the "
+                    f"{body} body's {symbol} is a {'motor' if theirs.motor else 'sensor'} with "
+                    f"a {theirs.outcome} outcome ({theirs.experience})")
+        for need in self.needs:
+            if need not in needs:
+                raise LibraryError(
+                    f"step library {self.name!r} needs the need {need!r}, which the {body} body "
+                    f"does not provide; it provides {list(needs)}")
