@@ -62,6 +62,7 @@ class Agent:
         active = self.arbiter.update(self.needs())
         if active != self._running:
             if self._run is not None:
+                self.executor.stop(self.arbiter.switch_reason)
                 self._run.close()
             self._running = active
             self._run = self.processes[active].run(self.executor) if active else None
@@ -74,7 +75,10 @@ class Agent:
         self.tick_count += 1
 
     def close(self) -> None:
-        """Stop the running process (its steps exit cleanly)."""
+        """End the episode: the running process stops (its running steps end as
+        ``episode_end``) and its steps exit cleanly."""
         if self._run is not None:
+            self.trace.tick = self.tick_count
+            self.executor.stop("episode_end")
             self._run.close()
             self._run = None

@@ -103,6 +103,7 @@ class Arbiter:
         self.policies = tuple(policies)
         self.trace = trace
         self.active: TriggerPolicy | None = None
+        self.switch_reason = ""  # why the last active process switched off
         self._thresholds = sorted({t for p in policies for t in p.thresholds()})
         self._previous: dict[str, float] | None = None
 
@@ -145,6 +146,8 @@ class Arbiter:
         if new is old:
             return
         tr = self.trace
+        if old is not None:
+            self.switch_reason = reason
         if old is not None and tr is not None and tr.enabled:
             tr.emit("process_off", process=old.process, need=old.need,
                     value=round(needs[old.need], 6), reason=reason)

@@ -18,11 +18,27 @@ hierarchy resumes where it stopped on the next tick. Rules:
 - A broken anticipation is a conflict: the iteration stops, the step adapts (its composition, or
   a plain retry) and iterates again; at the first conflict beyond ``max_conflicts`` consecutive
   ones it fails upward and the parent sees a conflict of its own.
+
+How a step run ends (what per-step success and ticks-to-goal count):
+
+- *done* (``step_done``): its goal held at a goal check, or when its process stopped (see below);
+- *failed* (``step_failed``): it failed upward after too many consecutive conflicts;
+- *preempted* (``step_preempted``): its process stopped (the arbiter switched it off, or the
+  episode ended) before the goal held. When a process stops, :meth:`Executor.stop` ends the runs
+  still on the stack, innermost first: a run waiting for the Results of its movement is
+  preempted (the movement's outcome is unknown); any other run whose goal holds at that moment is
+  done (an emerging goal such as ``hunger is 0`` is typically reached just as the arbiter switches
+  its process off); the rest are preempted. A goal on an event (a Change, a Result) cannot be
+  observed without an action and never holds at a stop.
+
+Every end event carries ``ticks``: agent ticks from the run's entry. A success rate is done /
+(done + failed); preempted runs had no chance to finish and are counted apart.
 """
 
 from __future__ import annotations
 
 from collections.abc import Generator
+from dataclasses import dataclass
 from typing import Any
 
 from embodied_pet.core.conditions import (
@@ -51,6 +67,19 @@ def _json(value: object) -> object:
     return value if isinstance(value, (int, str)) or value is None else repr(value)
 
 
+@dataclass(slots=True)
+class _Run:
+    """A step run on the executor's stack."""
+
+    step: Step
+    goal: Condition
+    entered: int  # the agent tick of its entry
+    maintain: bool
+    pending: bool = False  # waiting for the Results of a movement it initiated
+    iterations: int = 0
+    conflicts: int = 0  # in all its iterations
+
+
 class Executor:
     """Runs steps of one agent against one body.
 
@@ -70,7 +99,7 @@ class Executor:
         )
         self.motor_sources = frozenset(s for s, p in self.primitives.items() if p.spec.motor)
         self.process = ""
-        self.stack: list[str] = []
+        self.stack: list[_Run] = []
         self.last: dict[str, object] = {}
         self.memory: dict[str, dict[str, Any]] = {}
         self.assigned: dict[str, object] = {}
@@ -86,18 +115,43 @@ class Executor:
         self.assigned.clear()
         self.initiated.clear()
 
+    def _names(self) -> str:
+        return "/".join([self.process, *(r.step.name for r in self.stack)])
+
     def path(self) -> str:
         """The active step path, e.g. ``hunger/S0/S1/S2/S3:p3+p5``."""
-        text = "/".join([self.process, *self.stack]) if self.process else ""
+        text = self._names() if self.process else ""
         if self.initiated:
             text += ":" + "+".join(self.initiated)
         return text
 
     def _emit(self, kind: str, step: Step, **fields: Any) -> None:
-        self.trace.emit(
-            kind, process=self.process, path="/".join([self.process, *self.stack]),
-            step=step.name, **fields,
-        )
+        self.trace.emit(kind, process=self.process, path=self._names(), step=step.name, **fields)
+
+    def _end(self, kind: str, run: _Run, **fields: Any) -> None:
+        """A run's end event (done, failed, preempted) with its goal and ticks from its entry."""
+        if run.maintain:
+            fields["maintain"] = True
+        self._emit(kind, run.step, goal=run.goal.describe(),
+                   ticks=self.trace.tick - run.entered, **fields)
+
+    def stop(self, reason: str) -> None:
+        """End the runs on the stack because their process stops (``reason``: the arbiter's, or
+        ``episode_end``), innermost first; see the module docstring. Call before closing the
+        process's generator, which then unwinds without further events."""
+        if not self.trace.enabled:
+            return
+        while self.stack:
+            run = self.stack[-1]
+            goal = run.goal
+            reached = (not run.pending and goal.source not in self.event_sources
+                       and goal.expected is not ASSIGNED and self.holds(goal))
+            if reached:
+                self._end("step_done", run, iterations=run.iterations, conflicts=run.conflicts,
+                          stopped=reason)
+            else:
+                self._end("step_preempted", run, reason=reason)
+            self.stack.pop()
 
     # -- evaluation -------------------------------------------------------------------------
     def observe(self, source: str) -> object:
@@ -126,41 +180,51 @@ class Executor:
         return value_matches(condition.expected, self.observe(condition.source), self.tolerance)
 
     # -- running ----------------------------------------------------------------------------
-    def run(self, step: Step, goal: Condition | None = None) -> StepRun:
-        """Run ``step`` until its goal holds (returns True) or it fails upward (returns False)."""
+    def run(self, step: Step, goal: Condition | None = None, maintain: bool = False) -> StepRun:
+        """Run ``step`` until its goal holds (returns True) or it fails upward (returns False).
+
+        Args:
+            step: the step.
+            goal: the goal its parent assigned (``matches``); the step's own goal when None.
+            maintain: a maintenance run of a path that already reached its goal (see
+                :class:`~embodied_pet.core.process.Process`); its events say so.
+        """
         asked = goal or step.goal
         memory = self.memory.setdefault(step.name, {})
         goal = step.begin(asked, memory) if asked.expected is not ASSIGNED else asked
         check_after = (goal.source in self.event_sources or step.goal.expected is ASSIGNED
                        or goal.source not in self.primitives)
         tracing = self.trace.enabled
-        self.stack.append(step.name)
+        run = _Run(step, goal, self.trace.tick, maintain)
+        self.stack.append(run)
         if tracing:
             if goal != asked:
                 self._emit("adaptation", step, action="reassign_goal",
                            detail=f"{step.name} goal {asked.describe()} -> {goal.describe()} "
                            "(learnt from an earlier conflict)")
-            self._emit("step_entered", step, goal=goal.describe())
-        conflicts = total_conflicts = iterations = 0
+            if maintain:
+                self._emit("step_entered", step, goal=goal.describe(), maintain=True)
+            else:
+                self._emit("step_entered", step, goal=goal.describe())
+        conflicts = 0  # consecutive ones
         try:
             while True:
                 if not check_after and self.holds(goal):
                     break
-                iterations += 1
+                run.iterations += 1
                 start = self.ticks
-                failed = yield from self._iterate(step, goal, memory)
+                failed = yield from self._iterate(run, memory)
                 if check_after and failed is None and self.holds(goal):
                     break
                 if failed is not None:
                     conflicts += 1
-                    total_conflicts += 1
+                    run.conflicts += 1
                     action = step.adapt(goal, failed, memory)
                     if tracing and action:
                         self._emit("adaptation", step, action="recompose", detail=action)
                     if conflicts > step.max_conflicts:
                         if tracing:
-                            self._emit("step_failed", step, goal=goal.describe(),
-                                       conflicts=conflicts)
+                            self._end("step_failed", run, conflicts=conflicts)
                         return False
                     if tracing and not action:
                         self._emit("adaptation", step, action="retry",
@@ -172,16 +236,15 @@ class Executor:
                     self.ticks += 1
                     yield
             if tracing:
-                self._emit("step_done", step, goal=goal.describe(), iterations=iterations,
-                           conflicts=total_conflicts)
+                self._end("step_done", run, iterations=run.iterations, conflicts=run.conflicts)
             return True
         finally:
-            self.stack.pop()
+            if self.stack and self.stack[-1] is run:  # Executor.stop may have ended it already
+                self.stack.pop()
 
-    def _iterate(
-        self, step: Step, goal: Condition, memory: dict[str, Any]
-    ) -> Generator[None, None, Condition | None]:
+    def _iterate(self, run: _Run, memory: dict[str, Any]) -> Generator[None, None, Condition | None]:
         """One walk over the anticipations; returns the condition that broke, or None."""
+        step, goal = run.step, run.goal
         pending: list[Condition] = []
         anticipations = step.compose(goal, memory)
         last = len(anticipations) - 1
@@ -194,40 +257,50 @@ class Executor:
                 if i < last and anticipations[i + 1].source in self.motor_sources:
                     continue
                 self.ticks += 1
+                run.pending = True
                 yield
+                run.pending = False
                 self.initiated.clear()
-                broken = [m for m in pending if not self._check(step, m, self.observe(m.source))]
+                broken = [m for m in pending
+                          if not self._check(step, m, m, self.observe(m.source))]
                 if broken:
                     return broken[0]
                 pending.clear()
                 continue
             child = step.child_for.get(source)
             if child is None:
-                if not self._check(step, condition, self.observe(source)):
+                if not self._check(step, condition, condition, self.observe(source)):
                     return condition
                 continue
             resolved = self.resolve(condition)
             emerging = child.goal.expected is ASSIGNED
             if not emerging and source not in self.event_sources \
                     and resolved.expected is not ANYTHING and self.holds(resolved):
-                self._check(step, resolved, self.last[source])
+                self._check(step, condition, resolved, self.last[source])
                 continue
             if isinstance(condition.expected, Matches):
                 self._assign(child, resolved)
             done = yield from self.run(child, resolved if emerging else None)
-            if not done:
-                if self.trace.enabled:
+            if self.trace.enabled:
+                outcome = f"{child.name} {'done' if done else 'failed'}"
+                self._emit("anticipation", step, source=source, condition=condition.describe(),
+                           expected=_json(resolved.expected), observed=outcome, matched=done)
+                if not done:
                     self._emit("conflict", step, source=source,
-                               expected=_json(resolved.expected), observed=f"{child.name} failed")
+                               expected=_json(resolved.expected), observed=outcome)
+            if not done:
                 return condition
         return None
 
-    def _check(self, step: Step, condition: Condition, observed: object) -> bool:
-        matched = value_matches(condition.expected, observed, self.tolerance)
+    def _check(self, step: Step, condition: Condition, resolved: Condition,
+               observed: object) -> bool:
+        """Compare ``observed`` with ``resolved`` (``condition`` as the step defines it)."""
+        matched = value_matches(resolved.expected, observed, self.tolerance)
         if self.trace.enabled:
-            expected, seen = _json(condition.expected), _json(observed)
-            self._emit("anticipation", step, source=condition.source, expected=expected,
-                       observed=seen, matched=matched)
+            expected, seen = _json(resolved.expected), _json(observed)
+            self._emit("anticipation", step, source=condition.source,
+                       condition=condition.describe(), expected=expected, observed=seen,
+                       matched=matched)
             if not matched:
                 self._emit("conflict", step, source=condition.source, expected=expected,
                            observed=seen)

@@ -15,6 +15,12 @@ class Process:
     The path advances only after the current step's goal is reached (Fig. 1). When a step fails
     upward to the process, the process adapts by re-planning: it restarts its path.
 
+    A process stays active until the arbiter switches it off, which may be after its path is
+    complete (the paper's play runs until hunger preempts it). The first completion in an
+    activation is a ``path_done`` event; the process then keeps re-running its path to maintain
+    the goal, and these *maintenance runs* are marked (``maintain: true`` on the top steps'
+    events), so a step's success and ticks-to-goal count the runs that worked towards the goal.
+
     Args:
         name: the process's name (``hunger``).
         need: the need it answers.
@@ -32,17 +38,24 @@ class Process:
     def run(self, executor: Executor) -> Generator[None, None, None]:
         """Run the path tick by tick for as long as the arbiter keeps this process active."""
         executor.start_process(self.name)
+        trace = executor.trace
+        activated, completed = trace.tick, False
         while True:
             start = executor.ticks
             for step in self.path:
-                done = yield from executor.run(step)
+                done = yield from executor.run(step, maintain=completed)
                 if not done:
-                    if executor.trace.enabled:
-                        executor.trace.emit(
+                    if trace.enabled:
+                        trace.emit(
                             "adaptation", process=self.name, path=self.name, step=step.name,
                             action="replan", detail=f"{step.name} failed: restart the path",
                         )
                     break
+            else:
+                if not completed and trace.enabled:
+                    trace.emit("path_done", process=self.name, path=self.name,
+                               steps=[s.name for s in self.path], ticks=trace.tick - activated)
+                completed = True
             if executor.ticks == start:
                 executor.ticks += 1
                 yield

@@ -8,17 +8,28 @@ kind                   fields
 ``threshold``          need, threshold, direction (``up``/``down``), value
 ``process_on``         process, need, value
 ``process_off``        process, need, value, reason (``satisfied``/``preempted``/``yielded``)
-``step_entered``       process, path, step, goal
-``step_done``          process, path, step, goal, iterations, conflicts
-``step_failed``        process, path, step, goal, conflicts
-``anticipation``       process, path, step, source, expected, observed, matched
+``step_entered``       process, path, step, goal [, maintain]
+``step_done``          process, path, step, goal, ticks, iterations, conflicts [, maintain]
+                       [, stopped: the reason, when the goal was found holding as the process
+                       stopped]
+``step_failed``        process, path, step, goal, ticks, conflicts [, maintain]
+``step_preempted``     process, path, step, goal, ticks, reason (``satisfied``/``preempted``/
+                       ``yielded``: the arbiter's; ``episode_end``) [, maintain]
+``path_done``          process, path, steps, ticks (the first completion in an activation)
+``anticipation``       process, path, step, source, condition, expected, observed, matched
 ``conflict``           process, path, step, source, expected, observed
 ``adaptation``         process, path, step, action, detail (``assign_goal``,
                        ``reassign_goal``, ``recompose``, ``retry``, ``replan``)
 =====================  ==========================================================================
 
 ``path`` is the active step path, e.g. ``hunger/S0/S1/S2/S3``. Values are JSON numbers, lists (a
-vector's x, y) or strings (``ANYTHING``).
+vector's x, y) or strings (``ANYTHING``). ``ticks`` counts agent ticks from the step's entry (the
+process's activation for ``path_done``). ``condition`` is the anticipation as the step defines it
+(``p8 is matches(p7)``), ``expected`` its resolved value; for an anticipation realised by a child
+step, ``observed`` is ``"<child> done"`` or ``"<child> failed"``. ``maintain`` (true, only when
+set) marks a maintenance run: the process path had already reached its goal in this activation
+(see :class:`~embodied_pet.core.process.Process`). How a step run ends is specified in
+:mod:`embodied_pet.core.executor`.
 """
 
 from __future__ import annotations
@@ -35,6 +46,8 @@ EVENT_KINDS = (
     "step_entered",
     "step_done",
     "step_failed",
+    "step_preempted",
+    "path_done",
     "anticipation",
     "conflict",
     "adaptation",
