@@ -71,7 +71,7 @@ def build(cfg: dict[str, Any], record_trace: bool = True) -> Episode:
     trace = Trace(enabled=record_trace, detail=cfg["trace_detail"])
     arbiter = Arbiter(config_mod.policies(cfg), trace)
     agent = Agent(body, library.make_processes(), arbiter, trace,
-                  Tolerance(heading_deg=cfg["heading_tolerance_deg"]))
+                  Tolerance(heading_deg=cfg["heading_tolerance_deg"]), library.derived_needs)
     table = EpisodeTable(columns(library.needs, [p.name for p in library.processes],
                                  body.extra_columns))
     return Episode(cfg, library, body, agent, trace, table)
@@ -84,9 +84,9 @@ def step(ep: Episode) -> None:
     agent.tick()
     x, y, hx, hy = body.pose()
     active = agent.arbiter.active_process
-    ep.table.append((t, body.time, *(body.need(n) for n in ep.needs),
+    ep.table.append((t, body.time, *(agent.need(n) for n in ep.needs),
                      *(active == p for p in ep.process_names),
-                     x, y, hx, hy, body.activity, agent.path, *body.extras()))
+                     x, y, hx, hy, agent.activity, agent.path, *body.extras()))
 
 
 def run(cfg: dict[str, Any], out: str | Path, recorders: Sequence[Recorder] = (),
@@ -156,12 +156,16 @@ def write_artifacts(ep: Episode, folder: RunFolder) -> None:
     folder.write_jsonl("trace.jsonl", ep.trace.events)
     folder.write_json("config.json", resolved_config(ep))
     body_name = ep.config["body"]
+    processes = [(p.name, p.need, p.activity) for p in ep.library.processes]
     fig4_needs(ep.table, ep.thresholds, folder.file("fig4_needs.png"),
-               title=f"Needs and process triggers ({body_name} pet, seed {ep.config['seed']})")
+               title=f"Needs and process triggers ({body_name} pet, seed {ep.config['seed']})",
+               processes=processes)
     geo = ep.body.figure_geometry()
+    names = [p.activity for p in ep.library.processes if p.activity]
+    activities = " and ".join(filter(None, (", ".join(names[:-1]), names[-1]))) if names else "-"
     fig5_occurrences(ep.table, geo["food"], geo["extent"], geo["cell"],
                      folder.file("fig5_occurrences.png"), walls=geo["walls"],
-                     title=f"Occurrences of eating and playing ({body_name} pet)")
+                     title=f"Occurrences of {activities} ({body_name} pet)", processes=processes)
     write_extra = getattr(ep.body, "write_artifacts", None)
     if write_extra is not None:
         write_extra(folder)

@@ -5,8 +5,9 @@ from __future__ import annotations
 from collections.abc import Generator, Sequence
 
 from embodied_pet.core.arbiter import Arbiter
-from embodied_pet.core.conditions import Tolerance
+from embodied_pet.core.conditions import Tolerance, value_matches
 from embodied_pet.core.executor import Executor
+from embodied_pet.core.needs import DerivedNeed, Need
 from embodied_pet.core.primitives import Body
 from embodied_pet.core.process import Process
 from embodied_pet.core.trace import Event, Trace
@@ -16,7 +17,7 @@ class Agent:
     """Runs the active process's path on a body.
 
     Each :meth:`tick`: read the needs, let the arbiter choose the process, resume that process
-    until it waits for the body, then advance the body one tick.
+    until it waits for the body, then advance the body one tick and update the derived needs.
 
     Args:
         body: the body to drive.
@@ -24,10 +25,13 @@ class Agent:
         arbiter: decides which process is active.
         trace: receives every event.
         tolerance: matching tolerances for conditions.
+        derived: needs the step library derives from primitive outcomes (the body's own needs
+            are read from the body).
     """
 
     def __init__(self, body: Body, processes: Sequence[Process], arbiter: Arbiter,
-                 trace: Trace, tolerance: Tolerance | None = None) -> None:
+                 trace: Trace, tolerance: Tolerance | None = None,
+                 derived: Sequence[DerivedNeed] = ()) -> None:
         by_name = {p.name: p for p in processes}
         missing = [pol.process for pol in arbiter.policies if pol.process not in by_name]
         if missing:
@@ -36,7 +40,10 @@ class Agent:
         self.processes = by_name
         self.arbiter = arbiter
         self.trace = trace
-        self.executor = Executor(body, trace, tolerance)
+        self.derived = tuple(derived)
+        self._derived = {d.name: Need(d.name, d.initial) for d in self.derived}
+        self._serving: DerivedNeed | None = None  # the derived need served in the last tick
+        self.executor = Executor(body, trace, tolerance, need=self.need)
         self.need_names = tuple(dict.fromkeys(pol.need for pol in arbiter.policies))
         for pol in arbiter.policies:
             for need in pol.requires_below:
@@ -52,9 +59,23 @@ class Agent:
         if event["kind"] == "adaptation" and event.get("process") in self.processes:
             self.processes[event["process"]].adaptation_log.append(event)
 
+    def need(self, name: str) -> float:
+        """The current value of a need: a derived one, else the body's."""
+        derived = self._derived.get(name)
+        return derived.value if derived is not None else self.body.need(name)
+
     def needs(self) -> dict[str, float]:
         """Current need values."""
-        return {n: self.body.need(n) for n in self.need_names}
+        return {n: self.need(n) for n in self.need_names}
+
+    @property
+    def activity(self) -> str:
+        """The body's activity, or the activity of the derived need served in the last tick when
+        the body reports no consummatory activity (it is only ``moving`` or ``idle``)."""
+        activity = getattr(self.body, "activity", "")
+        if self._serving is not None and activity in ("moving", "idle", ""):
+            return self._serving.activity or activity
+        return activity
 
     def tick(self) -> None:
         """One agent tick; afterwards :attr:`path` is the step path that acted in it."""
@@ -72,7 +93,21 @@ class Agent:
             next(self._run)
         self.path = self.executor.path()
         self.body.tick()
+        if self.derived:
+            self._update_derived()
         self.tick_count += 1
+
+    def _update_derived(self) -> None:
+        self._serving = None
+        tolerance, primitives = self.executor.tolerance, self.body.primitives
+        for d in self.derived:
+            source = d.while_.source
+            primitive = primitives.get(source)
+            value = primitive.read() if primitive is not None else self.need(source)
+            served = value_matches(d.while_.expected, value, tolerance)
+            self._derived[d.name].change(d.per_tick_while if served else d.per_tick)
+            if served and self._serving is None:
+                self._serving = d
 
     def close(self) -> None:
         """End the episode: the running process stops (its running steps end as

@@ -37,7 +37,7 @@ Every end event carries ``ticks``: agent ticks from the run's entry. A success r
 
 from __future__ import annotations
 
-from collections.abc import Generator
+from collections.abc import Callable, Generator
 from dataclasses import dataclass
 from typing import Any
 
@@ -87,10 +87,14 @@ class Executor:
         body: the body whose primitives and needs the steps use.
         trace: where events go.
         tolerance: how close observed values must be to expected ones.
+        need: reads a need by name (the agent's, which adds derived needs); ``body.need`` when
+            None.
     """
 
-    def __init__(self, body: Body, trace: Trace, tolerance: Tolerance | None = None) -> None:
+    def __init__(self, body: Body, trace: Trace, tolerance: Tolerance | None = None,
+                 need: Callable[[str], float] | None = None) -> None:
         self.body = body
+        self.need = need or body.need
         self.primitives = body.primitives
         self.trace = trace
         self.tolerance = tolerance or Tolerance()
@@ -157,7 +161,7 @@ class Executor:
     def observe(self, source: str) -> object:
         """Call a primitive (or read a need) and remember its outcome for ``matches``."""
         primitive = self.primitives.get(source)
-        value: object = primitive.read() if primitive is not None else self.body.need(source)
+        value: object = primitive.read() if primitive is not None else self.need(source)
         self.last[source] = value
         return value
 

@@ -12,6 +12,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 from embodied_pet.core.arbiter import TriggerPolicy
+from embodied_pet.core.needs import DerivedNeed
 from embodied_pet.core.primitives import PrimitiveSpec
 from embodied_pet.core.process import Process
 from embodied_pet.core.steps import Step
@@ -53,6 +54,8 @@ class StepLibrary:
         processes: the processes, each bound to one need.
         policies: one trigger policy per process, highest priority first.
         description: one line on what the library does.
+        derived_needs: needs the library derives from primitive outcomes (any body can run
+            them); every other need must be provided by the body.
 
     Raises:
         LibraryError: a policy or a step names a process, primitive or need the library does not
@@ -64,6 +67,7 @@ class StepLibrary:
     processes: tuple[ProcessSpec, ...]
     policies: tuple[TriggerPolicy, ...]
     description: str = ""
+    derived_needs: tuple[DerivedNeed, ...] = ()
     _needs: tuple[str, ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -92,8 +96,18 @@ class StepLibrary:
         needs = dict.fromkeys(p.need for p in self.processes)
         for policy in self.policies:
             needs.update(dict.fromkeys(policy.requires_below))
+        derived = [d.name for d in self.derived_needs]
+        if len(set(derived)) != len(derived):
+            raise LibraryError(f"{where}: derived need names must be unique, got {derived}")
+        needs.update(dict.fromkeys(derived))
         object.__setattr__(self, "_needs", tuple(needs))
         known = set(self.primitives) | set(needs)
+        for d in self.derived_needs:
+            if d.while_.source not in known:
+                raise LibraryError(
+                    f"{where}: derived need {d.name} is served while {d.while_.describe()}, but "
+                    f"{d.while_.source!r} is neither a primitive of the library "
+                    f"({sorted(self.primitives)}) nor one of its needs ({list(needs)})")
         for step in self.steps():
             for condition in (step.goal, *step.anticipations):
                 if condition.source not in known:
@@ -104,8 +118,15 @@ class StepLibrary:
 
     @property
     def needs(self) -> tuple[str, ...]:
-        """Every need the processes answer or the policies read, in declaration order."""
+        """Every need the processes answer, the policies read or the library derives, in
+        declaration order."""
         return self._needs
+
+    @property
+    def body_needs(self) -> tuple[str, ...]:
+        """The needs a body must provide (all but the derived ones)."""
+        derived = {d.name for d in self.derived_needs}
+        return tuple(n for n in self._needs if n not in derived)
 
     def make_processes(self) -> list[Process]:
         """Fresh processes (empty adaptation logs) over the library's shared step objects."""
@@ -141,7 +162,7 @@ class StepLibrary:
                     f"{'motor' if spec.motor else 'sensor'} with a {spec.outcome} outcome; the "
                     f"{body} body's {symbol} is a {'motor' if theirs.motor else 'sensor'} with "
                     f"a {theirs.outcome} outcome ({theirs.experience})")
-        for need in self.needs:
+        for need in self.body_needs:
             if need not in needs:
                 raise LibraryError(
                     f"step library {self.name!r} needs the need {need!r}, which the {body} body "

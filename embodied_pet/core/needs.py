@@ -1,6 +1,16 @@
-"""Needs: signals in [0, 1] whose distance from a reference triggers a process (section II.A)."""
+"""Needs: signals in [0, 1] whose distance from a reference triggers a process (section II.A).
+
+A body provides its needs (the pet's hunger is its battery); a step library may also derive a
+need of its own from the agent's experience (:class:`DerivedNeed`), so that a library can add a
+process without a body that knows of it.
+"""
 
 from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from embodied_pet.core.conditions import Condition
 
 
 class Need:
@@ -27,3 +37,37 @@ class Need:
 
     def __repr__(self) -> str:
         return f"Need({self.name}={self.value:.3f})"
+
+
+@dataclass(frozen=True)
+class DerivedNeed:
+    """A need a step library derives from primitive outcomes, updated once per tick.
+
+    After each tick it changes by ``per_tick``, or by ``per_tick_while`` when ``while_`` holds
+    (a primitive's outcome read after the tick), like the paper's rates: play rises 0.05 a tick,
+    and falls 0.1 a tick while the agent plays.
+
+    Attributes:
+        name: the need's name; it must not be one the body provides.
+        per_tick: the change on other ticks (boredom: > 0).
+        while_: the condition under which the need is being served (``p2 is -1``).
+        per_tick_while: the change while ``while_`` holds (< 0 serves the need).
+        initial: the value at the start of an episode.
+        activity: what the agent is doing while ``while_`` holds (``exploring``), reported when
+            the body reports no consummatory activity of its own.
+    """
+
+    name: str
+    per_tick: float
+    while_: Condition
+    per_tick_while: float
+    initial: float = 0.0
+    activity: str = ""
+
+    def __post_init__(self) -> None:
+        for field_name in ("per_tick", "per_tick_while"):
+            v = getattr(self, field_name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and -1.0 <= v <= 1.0):
+                raise ValueError(f"need {self.name}: {field_name} must be in [-1, 1], got {v!r}")
+        if not 0.0 <= self.initial <= 1.0:
+            raise ValueError(f"need {self.name}: initial must be in [0, 1], got {self.initial!r}")

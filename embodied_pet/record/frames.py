@@ -17,9 +17,9 @@ import numpy as np
 
 from embodied_pet import gl
 from embodied_pet.errors import check_one_of
-from embodied_pet.record.colours import NEED_COLOURS
+from embodied_pet.record.colours import RGB, need_colour
 
-EAT, PLAY = NEED_COLOURS["hunger"], NEED_COLOURS["play"]
+EAT, PLAY = need_colour("hunger"), need_colour("play")
 
 
 @dataclass(frozen=True)
@@ -130,11 +130,14 @@ class GridFrames:
         size: (width, height) of the frames.
         top: rows at the top left free for the HUD strip.
         trail: how many recent positions :meth:`render`'s trail draws at most.
+        activity_colours: the colour of each consummatory activity (the step library's; the
+            paper's pet: eating purple, playing red).
     """
 
     def __init__(self, body: Any, size: tuple[int, int] = (640, 480), top: int = 0,
-                 trail: int = 40) -> None:
+                 trail: int = 40, activity_colours: dict[str, RGB] | None = None) -> None:
         self.body, self.size, self.trail = body, size, trail
+        self.activity_colours = ACTIVITY_COLOURS if activity_colours is None else activity_colours
         lay = body.layout
         w, h = size
         margin = max(2, w // 80)
@@ -223,12 +226,13 @@ class GridFrames:
         recent = list(trail)[-self.trail:]
         dot = self._disk(0.16)
         for i, (x, y, activity) in enumerate(recent):
-            colour = np.array(ACTIVITY_COLOURS.get(activity, TRANSIT), float)
+            colour = np.array(self.activity_colours.get(activity, TRANSIT), float)
             fade = 0.2 + 0.8 * (i + 1) / len(recent)
             self._paint(frame, (x, y), dot, (FLOOR + (colour - FLOOR) * fade).astype(np.uint8))
         self._paint(frame, body.toy, self._disk(0.3), PLAY)
         self._paint(frame, body.toy, self._disk(0.12), (255, 255, 255))
-        pet_colour = ACTIVITY_COLOURS.get(body.activity, (40, 40, 40))
+        activity = recent[-1][2] if recent else body.activity  # the agent's, as the table has it
+        pet_colour = self.activity_colours.get(activity, (40, 40, 40))
         self._paint(frame, body.cell, self._disk(0.42), pet_colour)
         self._paint(frame, body.cell, self._nose(tuple(body.heading)), (255, 255, 255))
         return frame

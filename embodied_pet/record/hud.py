@@ -1,8 +1,9 @@
 """The heads-up overlay drawn onto video frames: need bars with threshold ticks, process, step, time.
 
 The overlay occupies a strip at the top of the frame (:func:`layout` gives its geometry for a
-frame size; it is computed once per size). Need bars use the figures' colours (hunger purple,
-play red); a white tick marks each threshold level; the active process's bar has a white frame.
+frame size and the needs shown; it is computed once per size). Need bars use the figures' colours
+(hunger purple, play red); a white tick marks each threshold level; the bar of the active
+process's need has a white frame.
 Text uses Pillow's default font at a size that scales with the frame width (legible from
 320x240). Drawing touches only the strip: about 0.3-0.6 ms per 640x480 frame.
 """
@@ -16,9 +17,10 @@ from dataclasses import dataclass
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
-from embodied_pet.record.colours import NEED_COLOURS
+from embodied_pet.record.colours import need_colour
 
 NEED_ORDER = ("hunger", "play")
+"""The paper's needs, the default bars."""
 TEXT = (240, 240, 240)
 DIM = (150, 150, 150)
 BAR_BACK = (45, 45, 45)
@@ -29,9 +31,10 @@ class HudState:
     """What the overlay shows for one frame.
 
     Attributes:
-        needs: need name -> level in [0, 1].
+        needs: need name -> level in [0, 1], one bar each in this order.
         thresholds: need name -> the arbiter's threshold levels for it.
         active: the active process's name, or None when none is active.
+        active_need: the need of the active process (its bar is framed); None: ``active``.
         step: the executing step path (``play/S4/S3:p3+p6``).
         tick: the agent tick.
         time: simulated time in s.
@@ -45,6 +48,7 @@ class HudState:
     tick: int
     time: float
     activity: str = ""
+    active_need: str | None = None
 
 
 @dataclass(frozen=True)
@@ -54,7 +58,7 @@ class Layout:
     Attributes:
         height: rows of the frame the strip covers.
         font_px: font size.
-        rows: y of each of the three text rows' tops.
+        rows: y of each text row's top: one per need (at least two), then the step row.
         bars: need name -> the bar's box.
         values_x: x where each bar's value text starts.
         right_x: x where the right column's text starts.
@@ -62,7 +66,7 @@ class Layout:
 
     height: int
     font_px: int
-    rows: tuple[int, int, int]
+    rows: tuple[int, ...]
     bars: dict[str, tuple[int, int, int, int]]
     values_x: int
     right_x: int
@@ -78,23 +82,24 @@ def font(px: int) -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
 
 
 @functools.lru_cache(maxsize=8)
-def layout(size: tuple[int, int]) -> Layout:
-    """The overlay's geometry for a (width, height) frame."""
+def layout(size: tuple[int, int], needs: tuple[str, ...] = NEED_ORDER) -> Layout:
+    """The overlay's geometry for a (width, height) frame with a bar for each of ``needs``."""
     w, _ = size
     px = max(10, round(w / 46))
     pad = max(2, px // 4)
     row_h = px + pad + 1
-    rows = (pad, pad + row_h, pad + 2 * row_h)
+    rows = tuple(pad + i * row_h for i in range(max(2, len(needs)) + 1))
     f = font(px)
-    label_w = int(f.getlength("hunger ")) + pad
+    label_w = int(max(f.getlength(f"{need} ") for need in (*needs, "hunger"))) + pad
     value_w = int(f.getlength(" 0.00")) + pad
     col_w = w // 2
     bar_h = max(6, round(px * 0.75))
     bars = {}
-    for i, need in enumerate(NEED_ORDER):
+    for i, need in enumerate(needs):
         top = rows[i] + (row_h - pad - bar_h) // 2 + 1
         bars[need] = (pad + label_w, top, col_w - value_w, top + bar_h)
-    return Layout(pad + 3 * row_h, px, rows, bars, col_w - value_w + pad + 1, col_w + 2 * pad)
+    return Layout(pad + len(rows) * row_h, px, rows, bars, col_w - value_w + pad + 1,
+                  col_w + 2 * pad)
 
 
 @functools.lru_cache(maxsize=512)
@@ -152,7 +157,7 @@ def draw_hud(frame: np.ndarray, state: HudState) -> np.ndarray:
     if frame.ndim != 3 or frame.shape[2] != 3 or frame.dtype != np.uint8:
         raise ValueError(f"HUD frame must be (H, W, 3) uint8, got {frame.shape} {frame.dtype}")
     h, w = frame.shape[:2]
-    lay = layout((w, h))
+    lay = layout((w, h), tuple(state.needs))
     if w < 160 or h < 2 * lay.height:
         raise ValueError(f"HUD needs a frame of at least 160x{2 * lay.height}, got {w}x{h}; "
                          "render at 320x240 or larger")
@@ -160,16 +165,15 @@ def draw_hud(frame: np.ndarray, state: HudState) -> np.ndarray:
     np.right_shift(strip, 2, out=strip)  # darken the scene under the text to a quarter
     px, pad = lay.font_px, lay.rows[0]
     tick_w = max(1, px // 7)
-    for i, need in enumerate(NEED_ORDER):
-        if need not in state.needs:
-            continue
+    framed = state.active_need or state.active
+    for i, need in enumerate(state.needs):
         x0, y0, x1, y1 = lay.bars[need]
-        active = state.active == need
+        active = framed == need
         value = min(max(float(state.needs[need]), 0.0), 1.0)
         _text(strip, pad, lay.rows[i], need, px, TEXT if active else DIM)
         strip[y0 - 1:y1 + 1, x0 - 1:x1 + 1] = TEXT if active else BAR_BACK  # the frame
         strip[y0:y1, x0:x1] = BAR_BACK
-        strip[y0:y1, x0:x0 + round(value * (x1 - x0))] = NEED_COLOURS[need]
+        strip[y0:y1, x0:x0 + round(value * (x1 - x0))] = need_colour(need)
         for level in state.thresholds.get(need, ()):
             tx = x0 + round(min(max(level, 0.0), 1.0) * (x1 - x0)) - tick_w // 2
             strip[max(0, y0 - 2):y1 + 2, max(0, tx):tx + tick_w] = 255
@@ -178,11 +182,11 @@ def draw_hud(frame: np.ndarray, state: HudState) -> np.ndarray:
     _text(strip, lay.right_x, lay.rows[0], f"tick {state.tick}   t {state.time:.1f} s", px, TEXT,
           right_w)
     lx = lay.right_x + _text(strip, lay.right_x, lay.rows[1], "process ", px, DIM)
-    colour = _bright(NEED_COLOURS.get(state.active or "", TEXT))
+    colour = _bright(need_colour(framed) if framed else TEXT)
     activity = f" \u00b7 {state.activity}" if state.activity else ""
     _text(strip, lx, lay.rows[1], f"{state.active or 'none'}{activity}", px, colour,
           right_w - (lx - lay.right_x))
-    _text(strip, pad, lay.rows[2], f"step {state.step or '-'}", px, TEXT, w - 2 * pad)
+    _text(strip, pad, lay.rows[-1], f"step {state.step or '-'}", px, TEXT, w - 2 * pad)
     return frame
 
 

@@ -6,8 +6,8 @@ a column row ~2 µs); the room, the pet's and the ball's shapes and the series s
 
 Entities: ``world/room/{floor,walls,obstacles,food,docks}`` (static), ``world/pet`` (Transform3D per
 tick) with ``world/pet/body`` and ``world/pet/heading`` under it, ``world/ball`` (+ ``/shape``),
-``world/trail``, ``needs/{hunger,play}``, ``needs/thresholds/<name>``, ``processes/{hunger,play}``
-(0/1), ``body/{soc,upright}`` (MuJoCo), ``log/steps``, ``log/events``, ``camera/image`` (optional).
+``world/trail``, ``needs/<need>`` (the paper's pet: hunger, play), ``needs/thresholds/<name>``,
+``processes/<process>`` (0/1), ``body/{soc,upright}`` (MuJoCo), ``log/steps``, ``log/events``, ``camera/image`` (optional).
 Timelines: ``tick`` (sequence) and ``sim_time`` (duration, s). Open with ``rerun recording.rrd``.
 """
 
@@ -25,7 +25,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 from rerun.components import FillMode, InterpolationMode
 
-from embodied_pet.record.colours import NEED_COLOURS
+from embodied_pet.record.colours import need_colour
 from embodied_pet.record.rerun_scene import Scene, for_body, split_poses
 
 APPLICATION_ID = "embodied_pet"
@@ -131,6 +131,8 @@ class RerunRecorder:
         self._trail_z = scene.trail_z
         self._thresholds = threshold_levels(episode)
         self._col = {c: i for i, c in enumerate(episode.table.columns)}
+        self._needs = tuple(episode.needs)
+        self._processes = tuple((p.name, p.need) for p in episode.library.processes)
         self._body_series = [c for c in ("soc", "upright") if c in self._col]
         self._sent = len(episode.table.rows)
         self._first: tuple[int, float] | None = None
@@ -210,12 +212,14 @@ class RerunRecorder:
         r = scene.ball_radius
         log("world/ball/shape", rr.Ellipsoids3D(half_sizes=[(r, r, r)], colors=(214, 40, 40),
                                                 fill_mode=FillMode.MajorWireframe))
-        for need, colour in NEED_COLOURS.items():
-            log(f"needs/{need}", rr.SeriesLines(colors=colour, names=need, widths=2.0))
-            log(f"processes/{need}", rr.SeriesLines(colors=colour, names=f"{need} process",
-                                                   interpolation_mode=InterpolationMode.StepAfter))
+        for need in self._needs:
+            log(f"needs/{need}", rr.SeriesLines(colors=need_colour(need), names=need, widths=2.0))
+        for process, need in self._processes:
+            log(f"processes/{process}", rr.SeriesLines(
+                colors=need_colour(need), names=f"{process} process",
+                interpolation_mode=InterpolationMode.StepAfter))
         for name, (need, _) in self._thresholds.items():
-            colour = NEED_COLOURS.get(need, (128, 128, 128))
+            colour = need_colour(need)
             log(f"needs/thresholds/{name}", rr.SeriesLines(colors=colour, names=name, widths=0.75))
         for name in self._body_series:
             log(f"body/{name}", rr.SeriesLines(names=name))
@@ -236,9 +240,10 @@ class RerunRecorder:
                 values = np.asarray(cols[c[column]], np.float64)
                 rec.send_columns(entity, idx, rr.Scalars.columns(scalars=values))
 
-            for need in NEED_COLOURS:
+            for need in self._needs:
                 scalars(f"needs/{need}", need)
-                scalars(f"processes/{need}", f"{need}_active")
+            for process, _ in self._processes:
+                scalars(f"processes/{process}", f"{process}_active")
             for name in self._body_series:
                 scalars(f"body/{name}", name)
             pet_xyz, pet_q, ball_xyz, ball_q = split_poses(self._poses[:len(chunk)])

@@ -17,6 +17,7 @@ import numpy as np
 
 from embodied_pet.config import CAMERAS
 from embodied_pet.errors import check_one_of
+from embodied_pet.record.colours import activity_colours
 from embodied_pet.record.frames import QUALITIES, GridFrames, MujocoFrames
 from embodied_pet.record.hud import HudState, draw_hud, layout
 from embodied_pet.record.video import VideoWriter, check_encoder, check_size
@@ -39,10 +40,12 @@ def hud_state(episode: Any, thresholds: dict[str, list[float]] | None = None) ->
     def col(name: str) -> Any:
         return row[columns.index(name)]
 
-    return HudState(needs={"hunger": col("hunger"), "play": col("play")},
+    active = episode.agent.arbiter.active_process
+    return HudState(needs={n: col(n) for n in episode.needs},
                     thresholds=episode.thresholds if thresholds is None else thresholds,
-                    active=episode.agent.arbiter.active_process, step=col("step"),
-                    tick=col("tick"), time=col("time"), activity=col("activity"))
+                    active=active, step=col("step"), tick=col("tick"), time=col("time"),
+                    activity=col("activity"),
+                    active_need=episode.agent.processes[active].need if active else None)
 
 
 class VideoRecorder:
@@ -96,8 +99,9 @@ class VideoRecorder:
                                                              self.quality)
             self._render = lambda ep: source.render()
         else:
-            top = layout(self.size).height if self.hud else 0
-            source = GridFrames(body, self.size, top=top)
+            top = layout(self.size, tuple(episode.needs)).height if self.hud else 0
+            source = GridFrames(body, self.size, top=top,
+                                activity_colours=activity_colours(episode.library))
             trail = source.trail
             c = self._columns
             self._render = lambda ep: source.render(
