@@ -1,4 +1,5 @@
-"""The ``embodied-pet`` command: ``run`` an episode (the default) or ``explain`` the step hierarchy."""
+"""The ``embodied-pet`` command: ``run`` an episode (the default), ``explain`` a step library's
+process paths, or ``validate`` a step library over bodies, rooms and seeds."""
 
 from __future__ import annotations
 
@@ -61,7 +62,37 @@ def parser() -> argparse.ArgumentParser:
     explain = sub.add_parser("explain", help="print the library's process paths (steps, goals, "
                                              "anticipations, primitives) as trees")
     explain.add_argument("--library", help=LIBRARY_HELP)
+    _add_validate_options(sub.add_parser(
+        "validate", help="run a step library on many bodies, rooms and seeds; write metrics, "
+                         "parity and a report; exit 1 if a criterion fails"))
     return p
+
+
+def _add_validate_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--library", help=LIBRARY_HELP)
+    p.add_argument("--bodies", default="grid,mujoco", help="comma-separated (default grid,mujoco)")
+    p.add_argument("--rooms", default="default",
+                   help="comma-separated room names, each for the bodies that have it: MuJoCo "
+                        "default, blocked, three_docks, small; grid open, wall; 'default' is "
+                        "every body's default room (default: default)")
+    p.add_argument("--seeds", default="0-7", help="seeds, e.g. 0-7 or 0,3,5 (default 0-7)")
+    p.add_argument("--ticks", type=int, default=2000, help="ticks per episode (default 2000)")
+    p.add_argument("--workers", type=int, help="episodes in parallel (default: the cores)")
+    p.add_argument("--backend", default="process",
+                   help="process (default: a local process pool) or ray (pip install -e "
+                        "'.[ray]')")
+    p.add_argument("--ray-address", help="a Ray cluster to use (default: start a local one)")
+    p.add_argument("--criteria", type=Path, help="TOML file adding or replacing criteria per "
+                                                 "body and room (see the README)")
+    p.add_argument("--videos", default="none",
+                   help="worst: also render the worst episode of each body (default none)")
+    p.add_argument("--config", type=Path, help="JSON file with configuration fields for every "
+                                               "episode")
+    p.add_argument("--parity-margin", type=float, default=0.1,
+                   help="flag a step where a body's success rate is this far below the best "
+                        "body's (default 0.1)")
+    p.add_argument("--out", type=Path, required=True, help="the folder to write")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
@@ -128,6 +159,40 @@ def _explain(args: argparse.Namespace) -> int:
     return 0
 
 
+def _validate(args: argparse.Namespace) -> int:
+    from embodied_pet.validate import parse_seeds, validate
+
+    names = [b.strip() for b in args.bodies.split(",") if b.strip()]
+    rooms = [r.strip() for r in args.rooms.split(",") if r.strip()]
+    seeds = parse_seeds(args.seeds)
+    bar = None
+    if not args.quiet:
+        from tqdm import tqdm
+
+        bar = tqdm(unit="episode", desc="validate", leave=False,
+                   mininterval=0.2 if sys.stderr.isatty() else 15.0)
+
+    def progress(done: int, total: int) -> None:
+        if bar is not None:
+            bar.total = total
+            bar.update(done - bar.n)
+
+    try:
+        report = validate(library=args.library or config_mod.DEFAULT_LIBRARY, bodies=names,
+                          rooms=rooms, seeds=seeds, ticks=args.ticks, workers=args.workers,
+                          backend=args.backend, ray_address=args.ray_address,
+                          criteria=args.criteria, videos=args.videos, out=args.out,
+                          config=args.config, parity_margin=args.parity_margin,
+                          progress=progress)
+    finally:
+        if bar is not None:
+            bar.close()
+    print(report.summary())
+    print(f"report: {args.out / 'report.html'} (and report.md, episodes.csv, steps.csv, "
+          "anticipations.csv)")
+    return 0 if report.passed else 1
+
+
 def _run(args: argparse.Namespace) -> int:
     from embodied_pet import runner
 
@@ -164,12 +229,14 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.command == "explain":
             return _explain(args)
+        if args.command == "validate":
+            return _validate(args)
         return _run(args)
     except (ConfigError, LibraryError) as exc:
         print(f"embodied-pet: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
-        print("embodied-pet: interrupted; no run folder was written", file=sys.stderr)
+        print("embodied-pet: interrupted; nothing was written", file=sys.stderr)
         return 130
 
 

@@ -51,12 +51,12 @@ class Episode:
         return tuple(p.name for p in self.library.processes)
 
     @property
-    def thresholds(self) -> dict[str, list[float]]:
+    def thresholds(self) -> dict[str, Sequence[float]]:
         """Threshold levels per need, for figures and overlays."""
         out: dict[str, list[float]] = {}
         for need, level in self.agent.arbiter.thresholds:
             out.setdefault(need, []).append(level)
-        return out
+        return dict(out)
 
 
 def build(cfg: dict[str, Any], record_trace: bool = True) -> Episode:
@@ -172,8 +172,18 @@ def write_artifacts(ep: Episode, folder: RunFolder) -> None:
 
 
 def resolved_config(ep: Episode) -> dict[str, Any]:
-    """The configuration as run, with the room and the software versions."""
+    """The configuration as run, with the room (and its cell size) and the software versions."""
     from embodied_pet import __version__
 
-    return {"config": ep.config, "seed": ep.config["seed"], "room": ep.body.describe(),
+    room = {**ep.body.describe(), "cell": ep.body.figure_geometry()["cell"]}
+    return {"config": ep.config, "seed": ep.config["seed"], "room": room,
             "versions": {"embodied_pet": __version__, "python": platform.python_version()}}
+
+
+def simulate(cfg: dict[str, Any]) -> Episode:
+    """Run a whole episode in memory (no run folder, no recorders); the agent is closed."""
+    ep = build(cfg)
+    for _ in range(cfg["ticks"]):
+        step(ep)
+    ep.agent.close()
+    return ep

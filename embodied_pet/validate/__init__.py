@@ -1,0 +1,211 @@
+"""Validate a step library across bodies, rooms and seeds: metrics, parity, criteria, a report.
+
+``embodied-pet validate`` wraps :func:`validate`; use it from your own tests::
+
+    from embodied_pet.validate import validate
+
+    def test_my_steps_are_reusable_on_both_bodies():
+        report = validate(library="my_pkg.steps:LIBRARY", bodies=("grid", "mujoco"),
+                          seeds=range(2), ticks=600)
+        assert report.passed, report.summary()
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Callable, Iterable, Sequence
+from pathlib import Path
+from typing import Any
+
+from embodied_pet import config as config_mod
+from embodied_pet.errors import ConfigError
+from embodied_pet.libraries import DEFAULT_LIBRARY, load_library
+from embodied_pet.validate.backends import BACKENDS, run_jobs
+from embodied_pet.validate.criteria import (
+    DEFAULT_CRITERIA,
+    Criterion,
+    load_criteria,
+    unknown_metrics,
+)
+from embodied_pet.validate.jobs import DEFAULT_ROOM, Job, make_jobs, rooms_of
+from embodied_pet.validate.report import Report
+
+__all__ = ["Criterion", "Report", "parse_seeds", "validate"]
+
+VIDEO_CHOICES = ("none", "worst")
+
+
+def parse_seeds(text: str) -> list[int]:
+    """Seeds from ``"0-7"``, ``"0,3,5"`` or ``"2"`` (ranges inclusive, combinable).
+
+    Raises:
+        ConfigError: a malformed or empty range.
+    """
+    seeds: list[int] = []
+    for part in str(text).split(","):
+        m = re.fullmatch(r"\s*(\d+)\s*(?:-\s*(\d+)\s*)?", part)
+        if m is None:
+            raise ConfigError(f"--seeds must look like 0-7 or 0,3,5 (seeds >= 0), got {text!r}")
+        lo, hi = int(m.group(1)), int(m.group(2) or m.group(1))
+        if hi < lo:
+            raise ConfigError(f"--seeds range {part.strip()!r} is empty (its end is below its "
+                              f"start); e.g. 0-7")
+        seeds.extend(range(lo, hi + 1))
+    return list(dict.fromkeys(seeds))
+
+
+def _check_sweep(bodies: Sequence[str], rooms: Sequence[str], seeds: Sequence[int],
+                 ticks: int) -> None:
+    from embodied_pet.config import BODIES
+
+    if not bodies:
+        raise ConfigError(f"--bodies names no body; choose from {list(BODIES)}")
+    for body in bodies:
+        if body not in BODIES:
+            raise ConfigError(f"--bodies: unknown body {body!r}; valid bodies: {list(BODIES)}")
+    known = {DEFAULT_ROOM} | {r for b in bodies for r in rooms_of(b)}
+    for room in rooms:
+        if room not in known:
+            raise ConfigError(f"--rooms: no body of {list(bodies)} has a room {room!r}; rooms: "
+                              f"{sorted(known)}")
+    if not rooms:
+        raise ConfigError("--rooms names no room; e.g. default")
+    if not seeds:
+        raise ConfigError("--seeds is empty; e.g. 0-7")
+    if isinstance(ticks, bool) or not isinstance(ticks, int) or ticks < 1:
+        raise ConfigError(f"--ticks must be an integer >= 1, got {ticks!r}")
+
+
+def _base_config(library: str, config: str | Path | dict[str, Any] | None) -> dict[str, Any]:
+    if config is None:
+        cfg = config_mod.defaults(load_library(library))
+    elif isinstance(config, dict):
+        cfg = config_mod.merge(config_mod.defaults(load_library(library)), config)
+    else:
+        cfg = config_mod.load(config, library)
+    cfg["library"] = library
+    return cfg
+
+
+def _probe(jobs: list[Job]) -> dict[str, dict[str, Any]]:
+    """Check each (body, room) builds with the library (exit 2 before any episode runs) and
+    return, per body, the metrics of one tick (which names the metrics criteria may use)."""
+    from embodied_pet import metrics, runner
+
+    names: dict[str, dict[str, Any]] = {}
+    for job in {(j.body, j.room): j for j in jobs}.values():
+        cfg = config_mod.validate({**job.config, "ticks": 1})
+        if job.body in names:
+            runner.build(cfg)
+            continue
+        ep = runner.simulate(cfg)
+        rows = metrics.read_rows(ep.table.to_csv())
+        names[job.body] = metrics.episode_metrics(
+            rows, ep.trace.events, runner.resolved_config(ep)["room"],
+            metrics.processes_of(ep.library))
+    return names
+
+
+def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = ("grid", "mujoco"),
+             rooms: Sequence[str] = (DEFAULT_ROOM,), seeds: Iterable[int] = range(8),
+             ticks: int = 2000, workers: int | None = None, backend: str = "process",
+             ray_address: str | None = None,
+             criteria: str | Path | Sequence[Criterion] | None = None, videos: str = "none",
+             out: str | Path | None = None, config: str | Path | dict[str, Any] | None = None,
+             parity_margin: float = 0.1,
+             progress: Callable[[int, int], None] | None = None) -> Report:
+    """Run the library on every (body, room, seed) headless and report how its steps fare.
+
+    Args:
+        library: the step library, ``module:attr`` or ``path/to/file.py:attr``.
+        bodies: ``grid``, ``mujoco``.
+        rooms: room names; each applies to the bodies that have it (``default``: every body's
+            default room; grid rooms are its layouts ``open`` and ``wall``).
+        seeds: the seeds of each (body, room).
+        ticks: ticks per episode.
+        workers: episodes in parallel (default: the cores).
+        backend: ``process`` or ``ray``; ray_address: a Ray cluster (default: a local one).
+        criteria: a TOML criteria file, criteria, or None for :data:`DEFAULT_CRITERIA`.
+        videos: ``worst`` renders the worst episode of each body with video (needs ``out``).
+        out: the folder to write (atomically; an earlier sweep's folder is replaced whole);
+            None writes nothing.
+        config: a config file or dict of overrides for every episode.
+        parity_margin: see :attr:`Report.parity_margin`.
+        progress: called with (episodes done, episodes in all) as each episode finishes.
+
+    Raises:
+        ConfigError: bad input (unknown body, room, library; empty seeds; a bad criteria file);
+            nothing is written.
+        LibraryError: a body lacks a primitive or a need the library uses.
+    """
+    seeds = list(seeds)
+    bodies, rooms = list(bodies), list(rooms)
+    _check_sweep(bodies, rooms, seeds, ticks)
+    if backend not in BACKENDS:
+        raise ConfigError(f"--backend must be one of {list(BACKENDS)}, got {backend!r}")
+    if videos not in VIDEO_CHOICES:
+        raise ConfigError(f"--videos must be one of {list(VIDEO_CHOICES)}, got {videos!r}")
+    if videos != "none" and out is None:
+        raise ConfigError("videos need a folder to go to: give out (--out)")
+    if not (isinstance(parity_margin, (int, float)) and 0.0 <= parity_margin <= 1.0):
+        raise ConfigError(f"parity margin must be in [0, 1], got {parity_margin!r}")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or workers < 1):
+        raise ConfigError(f"--workers must be an integer >= 1, got {workers!r}")
+    base = _base_config(library, config)
+    jobs = make_jobs(base, bodies, rooms, seeds, ticks)
+    room_names = {b: rooms_of(b) for b in bodies}
+    if criteria is None:
+        chosen: tuple[Criterion, ...] = DEFAULT_CRITERIA
+    elif isinstance(criteria, (str, Path)):
+        chosen = load_criteria(criteria, bodies, room_names)
+    else:
+        chosen = tuple(criteria)
+    for body, row in _probe(jobs).items():
+        scoped = [c for c in chosen if c.body in (None, body)]
+        missing = unknown_metrics(scoped, row)
+        if missing:
+            raise ConfigError(f"criteria name metrics {missing}, which {body} episodes do not "
+                              f"have; metrics: {sorted(k for k in row if _is_number(row[k]))}")
+    finished = 0
+
+    def note(_result: dict[str, Any]) -> None:
+        nonlocal finished
+        finished += 1
+        if progress is not None:
+            progress(finished, len(jobs))
+
+    results = run_jobs(jobs, backend, workers, ray_address, note)
+    report = Report(library, jobs, results, chosen, parity_margin)
+    if out is not None:
+        from embodied_pet.record.episode import RunFolder
+
+        with RunFolder(out) as folder:
+            if videos == "worst":
+                from embodied_pet.validate.videos import render_worst
+
+                report.videos = render_worst(report, folder)
+            report.write(folder)
+    return report
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and not (
+        isinstance(value, float) and math.isnan(value))
+
+
+def worst_episodes(report: Report) -> dict[str, Job]:
+    """Per body, its worst episode: one that broke a criterion (or did not run), else the one
+    with the lowest mean efficiency over its processes."""
+    failing = {name for f in report.failures for name, _, _ in f.episodes}
+    out: dict[str, Job] = {}
+    keyed: dict[str, list[tuple[tuple[int, float], Job]]] = {}
+    for job, row in zip(report.jobs, report.episodes, strict=True):
+        effs = [v for k, v in row.items() if k.endswith(".efficiency") and _is_number(v)]
+        mean = sum(effs) / len(effs) if effs else math.inf
+        broke = job.name in failing
+        keyed.setdefault(job.body, []).append(((0 if broke else 1, mean), job))
+    for body, items in keyed.items():
+        out[body] = min(items, key=lambda kv: (kv[0], kv[1].index))[1]
+    return out

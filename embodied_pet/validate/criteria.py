@@ -1,0 +1,178 @@
+"""Criteria an episode must meet, per body and room: the defaults and TOML files that change them.
+
+A criterion is a metric of ``episodes.csv`` (``play.efficiency``), a comparison and a number;
+``*`` in the metric stands for every process (``*.activations``) or consummatory activity
+(``*.places``) that has the metric. A criteria file::
+
+    replace = false                 # true: drop the default criteria
+
+    [all]                           # every episode
+    "play.efficiency" = ">= 0.5"
+
+    [mujoco]                        # every MuJoCo episode
+    "hunger.max" = "<= 0.85"
+
+    [mujoco.rooms.small]            # MuJoCo episodes in the small room
+    "play.efficiency" = ">= 0.4"
+
+A narrower scope replaces a broader one's criterion on the same metric.
+"""
+
+from __future__ import annotations
+
+import math
+import operator
+import re
+import tomllib
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from embodied_pet.errors import ConfigError
+
+OPERATORS: dict[str, Callable[[float, float], bool]] = {
+    ">=": operator.ge, "<=": operator.le, ">": operator.gt, "<": operator.lt, "==": operator.eq}
+_RULE = re.compile(r"^\s*(>=|<=|==|>|<)\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*$")
+
+
+@dataclass(frozen=True)
+class Criterion:
+    """``metric op value`` for the episodes of a scope.
+
+    Attributes:
+        metric: a column of episodes.csv; ``*`` matches any process or activity name.
+        op: one of :data:`OPERATORS`.
+        value: the bound.
+        body: the body it applies to (None: every body).
+        room: the room it applies to (None: every room of the body).
+        required: whether the metric must exist (a default criterion on a metric an episode does
+            not have, such as ``hunger.max`` for another library, is skipped).
+    """
+
+    metric: str
+    op: str
+    value: float
+    body: str | None = None
+    room: str | None = None
+    required: bool = True
+
+    @property
+    def text(self) -> str:
+        return f"{self.metric} {self.op} {self.value:g}"
+
+    @property
+    def scope(self) -> str:
+        if self.body is None:
+            return "all"
+        return self.body if self.room is None else f"{self.body}.{self.room}"
+
+    def applies(self, body: str, room: str) -> bool:
+        return self.body in (None, body) and self.room in (None, room)
+
+    def check(self, row: Mapping[str, Any]) -> list[tuple[str, float]]:
+        """The (metric, value) pairs of ``row`` that break this criterion (NaN breaks it)."""
+        names = self.names(row)
+        test = OPERATORS[self.op]
+        return [(n, row[n]) for n in names
+                if not (isinstance(row[n], (int, float)) and not math.isnan(row[n])
+                        and test(float(row[n]), self.value))]
+
+    def names(self, row: Mapping[str, Any]) -> list[str]:
+        """The metrics of ``row`` this criterion reads."""
+        if "*" not in self.metric:
+            return [self.metric] if self.metric in row else []
+        pattern = re.compile("^" + re.escape(self.metric).replace(r"\*", r"[^.]+") + "$")
+        return [k for k in row if pattern.match(k)]
+
+
+DEFAULT_CRITERIA: tuple[Criterion, ...] = (
+    Criterion("*.activations", ">=", 2, required=False),  # each process cycles
+    Criterion("hunger.max", "<=", 0.9, required=False),  # the pet never runs nearly empty
+    Criterion("longest_idle", "<=", 100, required=False),  # no deadlock: a process always returns
+    Criterion("*.efficiency", ">", 0, required=False),  # every consummatory activity happens
+)
+"""What the paper's pet must do in every episode: each process cycles (turns on at least twice),
+hunger stays at or below 0.9, no stretch of more than 100 ticks with no process active (the
+deadlock of an off-at-0 play reading), and eating and playing (each process's activity) happen."""
+
+
+def parse_rule(metric: str, rule: str, where: str) -> tuple[str, float]:
+    """(op, value) from ``">= 0.5"``; ConfigError naming ``where`` otherwise."""
+    m = _RULE.match(rule) if isinstance(rule, str) else None
+    if m is None:
+        raise ConfigError(f"criteria file {where}: {metric!r} = {rule!r} must be a comparison "
+                          f"and a number, e.g. \">= 0.5\" (operators: {', '.join(OPERATORS)})")
+    return m.group(1), float(m.group(2))
+
+
+def load_criteria(path: str | Path, bodies: Iterable[str],
+                  rooms: Mapping[str, Iterable[str]]) -> tuple[Criterion, ...]:
+    """The criteria of a TOML file, over the defaults unless it says ``replace = true``.
+
+    Args:
+        path: the file.
+        bodies: the bodies a table may name.
+        rooms: per body, the rooms its ``rooms`` table may name.
+
+    Raises:
+        ConfigError: an unreadable or malformed file, an unknown table or a bad rule.
+    """
+    p = Path(path)
+    try:
+        data = tomllib.loads(p.read_text())
+    except FileNotFoundError:
+        raise ConfigError(f"criteria file {str(p)!r} does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"criteria file {str(p)!r} cannot be read: {exc}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"criteria file {str(p)!r} is not valid TOML: {exc}") from None
+    replace = data.pop("replace", False)
+    if not isinstance(replace, bool):
+        raise ConfigError(f"criteria file {str(p)!r}: replace must be true or false, "
+                          f"got {replace!r}")
+    bodies = list(bodies)
+    chosen: dict[tuple[str | None, str | None, str], Criterion] = {}
+    if not replace:
+        chosen.update({(c.body, c.room, c.metric): c for c in DEFAULT_CRITERIA})
+    for table, rules in data.items():
+        if table != "all" and table not in bodies:
+            raise ConfigError(f"criteria file {str(p)!r}: unknown table [{table}]; use [all] or "
+                              f"a body: {bodies}")
+        if not isinstance(rules, dict):
+            raise ConfigError(f"criteria file {str(p)!r}: {table} must be a table of rules")
+        body = None if table == "all" else table
+        scopes: list[tuple[str | None, dict[str, Any]]] = [(None, rules)]
+        nested = rules.get("rooms") if body is not None else None
+        if nested is not None:
+            if not isinstance(nested, dict):
+                raise ConfigError(f"criteria file {str(p)!r}: {table}.rooms must be a table")
+            for room, room_rules in nested.items():
+                if room not in rooms.get(table, ()):
+                    raise ConfigError(f"criteria file {str(p)!r}: [{table}.rooms.{room}] names no "
+                                      f"room of {table}; rooms: {sorted(rooms.get(table, ()))}")
+                scopes.append((room, room_rules))
+        for room, scope_rules in scopes:
+            for metric, rule in scope_rules.items():
+                if metric == "rooms" and room is None and body is not None:
+                    continue
+                op, value = parse_rule(metric, rule, repr(str(p)))
+                chosen[(body, room, metric)] = Criterion(metric, op, value, body, room)
+    return tuple(chosen.values())
+
+
+def effective(criteria: Iterable[Criterion], body: str, room: str) -> list[Criterion]:
+    """The criteria for one episode: per metric, the narrowest scope's."""
+    best: dict[str, Criterion] = {}
+    for c in criteria:
+        if c.applies(body, room):
+            old = best.get(c.metric)
+            rank = (c.body is not None) + (c.room is not None)
+            if old is None or rank >= (old.body is not None) + (old.room is not None):
+                best[c.metric] = c
+    return list(best.values())
+
+
+def unknown_metrics(criteria: Iterable[Criterion], row: Mapping[str, Any]) -> list[str]:
+    """Required criteria whose metric no episode row has (a typo in a criteria file)."""
+    return sorted({c.metric for c in criteria if c.required and not c.names(row)})

@@ -1,0 +1,116 @@
+"""The episodes of a sweep (body x room x seed) and running one of them headless, in any process.
+
+A :class:`Job` carries its whole resolved configuration, so a worker (a local process or a Ray
+task on another machine) needs nothing but the package and the step library's import path.
+:func:`run_job` never raises for a failing episode: the error becomes the result, so one bad
+episode is a failed row, never a lost sweep.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import time
+import traceback
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from embodied_pet import metrics
+
+GRID_ROOMS = ("open", "wall")
+"""The grid body's rooms are its layouts."""
+DEFAULT_ROOM = "default"
+"""Names each body's default room (the grid's ``open`` layout, the MuJoCo ``default`` room)."""
+
+
+@dataclass(frozen=True)
+class Job:
+    """One episode of a sweep.
+
+    Attributes:
+        index: position in the sweep (results are ordered by it, whatever finishes first).
+        body, room, seed: what the episode is.
+        config: the episode's validated configuration (recording off).
+    """
+
+    index: int
+    body: str
+    room: str
+    seed: int
+    config: dict[str, Any]
+
+    @property
+    def name(self) -> str:
+        return f"{self.body}-{self.room}-seed{self.seed}"
+
+
+def rooms_of(body: str) -> tuple[str, ...]:
+    """The rooms a body can run in."""
+    if body == "grid":
+        return GRID_ROOMS
+    from embodied_pet.bodies.mujoco.rooms import ROOM_VARIANTS
+
+    return tuple(ROOM_VARIANTS)
+
+
+def resolve_room(body: str, room: str) -> str | None:
+    """The body's name for ``room`` (``default``: its default room), or None if it has none."""
+    if room == DEFAULT_ROOM:
+        return "open" if body == "grid" else "default"
+    return room if room in rooms_of(body) else None
+
+
+def job_config(base: dict[str, Any], body: str, room: str, seed: int,
+               ticks: int) -> dict[str, Any]:
+    """``base`` for one episode: body, room, seed and ticks set, video and recording off."""
+    cfg = copy.deepcopy(base)
+    cfg.update(body=body, seed=seed, ticks=ticks)
+    if body == "grid":
+        cfg["grid"]["layout"] = room
+    else:
+        cfg["mujoco"]["room"] = room
+    cfg["record"].update(video=False, rerun=False, rerun_images=False)
+    return cfg
+
+
+def make_jobs(base: dict[str, Any], bodies: Sequence[str], rooms: Sequence[str],
+              seeds: Sequence[int], ticks: int) -> list[Job]:
+    """Every (body, room, seed), bodies outermost; ``rooms`` apply to the bodies that have them."""
+    jobs: list[Job] = []
+    for body in bodies:
+        names = [r for r in (resolve_room(body, room) for room in rooms) if r is not None]
+        for room in dict.fromkeys(names):
+            for seed in seeds:
+                cfg = job_config(base, body, room, seed, ticks)
+                jobs.append(Job(len(jobs), body, room, seed, cfg))
+    return jobs
+
+
+def run_job(job: Job) -> dict[str, Any]:
+    """Run the episode and compute its metrics; an exception becomes ``{"error": ...}``.
+
+    Returns:
+        ``index``, ``episode`` (one episodes.csv row), ``steps`` and ``anticipations`` rows,
+        ``need_histograms`` (for the report), ``wall_s``; or ``index``, ``error`` and ``wall_s``.
+    """
+    from embodied_pet import runner
+
+    start = time.perf_counter()
+    try:
+        ep = runner.simulate(job.config)
+        rows = metrics.read_rows(ep.table.to_csv())
+        events = json.loads(json.dumps(ep.trace.events))  # what trace.jsonl holds
+        room = runner.resolved_config(ep)["room"]
+        processes = metrics.processes_of(ep.library)
+        return {"index": job.index,
+                "episode": metrics.episode_metrics(rows, events, room, processes),
+                "steps": metrics.step_metrics(events),
+                "anticipations": metrics.anticipation_metrics(events),
+                "need_histograms": metrics.need_histograms(rows, ep.needs),
+                "wall_s": time.perf_counter() - start}
+    except Exception as exc:  # noqa: BLE001 - any failure of the episode is its result
+        last = traceback.extract_tb(exc.__traceback__)[-1:]
+        where = f" ({last[0].filename.rsplit('/', 1)[-1]}:{last[0].lineno})" if last else ""
+        return {"index": job.index, "error": f"{type(exc).__name__}: {exc}{where}",
+                "wall_s": time.perf_counter() - start}

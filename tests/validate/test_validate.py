@@ -1,0 +1,209 @@
+"""``embodied-pet validate``: rows that agree with ``run``, identical for any worker count and on
+Ray, criteria and exit codes, failed episodes as rows, Ctrl-C leaving nothing."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from embodied_pet import config, metrics
+from embodied_pet.skills import pet
+from embodied_pet.validate import parse_seeds, validate
+from embodied_pet.validate.backends import run_jobs
+from embodied_pet.validate.jobs import make_jobs
+
+LIBS = Path(__file__).parent / "libs"
+EXAMPLE = Path(__file__).parents[2] / "examples" / "explorer.py"
+CSVS = ("episodes.csv", "steps.csv", "anticipations.csv")
+
+
+def cli(*args: str, **kw) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "embodied_pet.cli", *args], capture_output=True,
+                          text=True, check=False, **kw)
+
+
+@pytest.fixture(scope="module")
+def sweep(tmp_path_factory):
+    """Grid and MuJoCo, seeds 0-1, 300 ticks, two workers: the report and its folder."""
+    out = tmp_path_factory.mktemp("sweep") / "validation"
+    report = validate(bodies=("grid", "mujoco"), seeds=range(2), ticks=300, workers=2, out=out)
+    return report, out
+
+
+def test_a_sweep_writes_every_file(sweep):
+    report, out = sweep
+    names = {p.name for p in out.iterdir()}
+    assert {"episodes.csv", "steps.csv", "anticipations.csv", "timings.csv", "report.md",
+            "report.html", "figures"} <= names
+    html = (out / "report.html").read_text()
+    assert "data:image/png;base64," in html and "<script" not in html
+    assert "src='figures/" not in html and 'href="' not in html  # self-contained
+    assert len(report.episodes) == 4 and [e["body"] for e in report.episodes] == [
+        "grid", "grid", "mujoco", "mujoco"]
+    assert "Parity of steps across bodies" in (out / "report.md").read_text()
+
+
+@pytest.mark.parametrize("body", ["grid", "mujoco"])
+def test_a_validate_row_agrees_with_a_run_of_the_same_episode(sweep, tmp_path, body):
+    """Recomputed from the run folder's episode.csv, trace.jsonl and config.json."""
+    report, _ = sweep
+    run = tmp_path / "run"
+    res = cli("run", "--body", body, "--seed", "1", "--ticks", "300", "--out", str(run),
+              "--no-video", "--no-rerun", "--quiet")
+    assert res.returncode == 0, res.stderr
+    again = metrics.from_run_folder(run, metrics.processes_of(pet.LIBRARY))
+    index = next(i for i, j in enumerate(report.jobs) if j.body == body and j.seed == 1)
+    row = {k: v for k, v in report.episodes[index].items()
+           if k not in ("body", "room", "seed", "status", "error")}
+    assert row == again["episode"]
+    steps = [{k: v for k, v in s.items() if k not in ("body", "room", "seed")}
+             for s in report.steps if s["body"] == body and s["seed"] == 1]
+    assert str(steps) == str(again["steps"])  # str: NaN == NaN
+    antic = [{k: v for k, v in a.items() if k not in ("body", "room", "seed")}
+             for a in report.anticipations if a["body"] == body and a["seed"] == 1]
+    assert antic == again["anticipations"]
+
+
+def test_one_worker_two_workers_and_ray_write_identical_csvs(sweep, tmp_path):
+    _, out = sweep
+    one = tmp_path / "one"
+    validate(bodies=("grid", "mujoco"), seeds=range(2), ticks=300, workers=1, out=one)
+    for name in CSVS:
+        assert (one / name).read_bytes() == (out / name).read_bytes(), name
+    pytest.importorskip("ray", reason="Ray is the optional extra: pip install -e '.[ray]'")
+    ray_out = tmp_path / "ray"
+    validate(bodies=("grid", "mujoco"), seeds=range(2), ticks=300, workers=2, backend="ray",
+             out=ray_out)
+    for name in CSVS:
+        assert (ray_out / name).read_bytes() == (out / name).read_bytes(), name
+
+
+def test_step_success_counts_attempts_not_maintenance_runs(sweep):
+    report, _ = sweep
+    s4 = [s for s in report.steps if s["body"] == "grid" and s["step"] == "S4"]
+    assert all(s["maintenance"] > s["entered"] > 0 for s in s4)
+    assert all(s["done"] + s["failed"] + s["preempted"] <= s["entered"] for s in s4)
+    s0 = [s for s in report.steps if s["body"] == "grid" and s["step"] == "S0"]
+    assert sum(s["done"] for s in s0) > 0, "S0 reaches hunger 0 as the arbiter satisfies it"
+
+
+def test_a_criterion_that_cannot_hold_exits_1_naming_it_and_the_episodes(tmp_path):
+    crit = tmp_path / "criteria.toml"
+    crit.write_text('[grid]\n"play.efficiency" = ">= 1.5"\n')
+    out = tmp_path / "v"
+    res = cli("validate", "--bodies", "grid", "--seeds", "0-1", "--ticks", "200",
+              "--criteria", str(crit), "--out", str(out), "--quiet")
+    assert res.returncode == 1, res.stderr
+    assert "play.efficiency >= 1.5 [grid] fails on grid-open-seed0" in res.stdout
+    assert "grid-open-seed1" in res.stdout
+    assert (out / "report.html").exists()
+
+
+def test_a_narrower_scope_replaces_a_criterion(tmp_path):
+    crit = tmp_path / "criteria.toml"
+    crit.write_text('replace = true\n[all]\n"hunger.max" = "<= 0.01"\n'
+                    '[grid.rooms.open]\n"hunger.max" = "<= 1"\n')
+    report = validate(bodies=("grid",), seeds=[0], ticks=200, criteria=crit)
+    assert report.passed and [c.text for c in report.criteria] == ["hunger.max <= 0.01",
+                                                                    "hunger.max <= 1"]
+
+
+@pytest.mark.parametrize("args,says", [
+    (["--criteria", "{bad}"], "not valid TOML"),
+    (["--criteria", "{rule}"], "must be a comparison and a number"),
+    (["--criteria", "{typo}"], "criteria name metrics ['play.efficiensy']"),
+    (["--library", "no_such_module:LIBRARY"], "no module named 'no_such_module'"),
+    (["--library", "embodied_pet.skills.pet:NOPE"], "has no attribute 'NOPE'"),
+    (["--library", str(LIBS / "needs_a_nose.py")],
+     "needs primitive p10 (Wet nose), which the grid body does not provide"),
+    (["--bodies", "hovercraft"], "unknown body 'hovercraft'"),
+    (["--rooms", "attic"], "has a room 'attic'"),
+    (["--seeds", "5-2"], "is empty"),
+    (["--workers", "0"], "--workers must be an integer >= 1"),
+])
+def test_bad_input_exits_2_with_one_line_and_no_folder(tmp_path, args, says):
+    files = {"{bad}": "[all\n", "{rule}": '[all]\n"play.efficiency" = "at least half"\n',
+             "{typo}": '[all]\n"play.efficiensy" = ">= 0.5"\n'}
+    for i, a in enumerate(args):
+        if a in files:
+            (tmp_path / "c.toml").write_text(files[a])
+            args[i] = str(tmp_path / "c.toml")
+    out = tmp_path / "v"
+    res = cli("validate", "--bodies", "grid", "--seeds", "0", "--ticks", "50", "--out", str(out),
+              "--quiet", *args)
+    assert res.returncode == 2, res.stderr
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and says in lines[0] and "Traceback" not in res.stderr
+    assert not out.exists() and not list(tmp_path.glob(".v.*"))
+
+
+def test_an_episode_that_raises_is_a_failed_row_and_the_sweep_exits_1(tmp_path):
+    out = tmp_path / "v"
+    res = cli("validate", "--library", str(LIBS / "raises_later.py"), "--bodies", "grid",
+              "--seeds", "0-2", "--ticks", "100", "--out", str(out), "--quiet")
+    assert res.returncode == 1, res.stderr
+    episodes = (out / "episodes.csv").read_text().splitlines()
+    assert len(episodes) == 4 and all(",error,RuntimeError: brittle step broke" in line
+                                      for line in episodes[1:])
+    assert "episode runs == 1 [all] fails on grid-open-seed0" in res.stdout
+
+
+def test_a_worker_that_dies_costs_only_its_own_episode():
+    base = config.defaults()
+    jobs = make_jobs(base, ["grid"], ["default"], range(4), 60)
+    crash = dict(jobs[2].config, library=str(LIBS / "crashes_on_import.py"))
+    jobs[2] = type(jobs[2])(2, "grid", "open", 2, crash)
+    results = run_jobs(jobs, workers=2)
+    assert [("error" in r) for r in results] == [False, False, True, False]
+    assert "worker process crashed running grid-open-seed2" in results[2]["error"]
+
+
+def test_the_example_library_validates_on_both_bodies(tmp_path):
+    report = validate(library=f"{EXAMPLE}:LIBRARY", bodies=("grid", "mujoco"), seeds=[0],
+                      ticks=400, workers=2)
+    for row in report.episodes:
+        assert row["status"] == "ok" and row["explore.activations"] >= 1, row
+    assert {s["step"] for s in report.steps} >= {"S0", "S3", "S4", "S5"}
+
+
+def _session_alive(sid: int) -> list[int]:
+    """Pids of live processes in session ``sid`` (zombies excluded)."""
+    alive = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if fields[0] != "Z" and int(fields[3]) == sid:
+            alive.append(int(stat.parent.name))
+    return alive
+
+
+def test_ctrl_c_stops_the_workers_and_leaves_no_folder(tmp_path):
+    out = tmp_path / "v"
+    proc = subprocess.Popen([sys.executable, "-m", "embodied_pet.cli", "validate", "--bodies",
+                             "mujoco", "--seeds", "0-3", "--ticks", "5000", "--workers", "2",
+                             "--out", str(out), "--quiet"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.monotonic() + 60
+    while len(_session_alive(proc.pid)) < 3 and time.monotonic() < deadline:
+        time.sleep(0.2)  # the command and its two workers
+    time.sleep(1.0)
+    os.kill(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "interrupted" in err and "Traceback" not in err
+    time.sleep(0.5)
+    assert _session_alive(proc.pid) == []
+    assert not out.exists() and not list(tmp_path.iterdir())
+
+
+def test_seed_ranges():
+    assert parse_seeds("0-3") == [0, 1, 2, 3]
+    assert parse_seeds("5, 1-2,5") == [5, 1, 2]
