@@ -207,3 +207,35 @@ def test_ctrl_c_stops_the_workers_and_leaves_no_folder(tmp_path):
 def test_seed_ranges():
     assert parse_seeds("0-3") == [0, 1, 2, 3]
     assert parse_seeds("5, 1-2,5") == [5, 1, 2]
+
+
+def test_the_video_of_the_worst_episode_is_that_very_episode(tmp_path):
+    out = tmp_path / "v"
+    report = validate(bodies=("grid",), seeds=range(3), ticks=150, videos="worst", out=out)
+    (video,) = report.videos
+    folder = out / Path(video).parent
+    assert (out / video).stat().st_size > 0
+    name = folder.name
+    index = next(i for i, j in enumerate(report.jobs) if j.name == name)
+    effs = [e["play.efficiency"] + e["hunger.efficiency"] for e in report.episodes]
+    assert effs[index] == min(effs)  # no criterion failed: the lowest efficiency
+    again = metrics.from_run_folder(folder, metrics.processes_of(pet.LIBRARY))
+    row = {k: v for k, v in report.episodes[index].items()
+           if k not in ("body", "room", "seed", "status", "error")}
+    assert row == again["episode"]
+    assert video in (out / "report.md").read_text()
+
+
+@pytest.mark.parametrize("body", ["grid", "mujoco"])
+def test_the_example_library_runs_and_explains(tmp_path, body):
+    res = cli("explain", "--library", str(EXAMPLE))
+    assert res.returncode == 0 and "explore process  (need: curiosity)" in res.stdout
+    assert "S5  goal curiosity is 0" in res.stdout and "p8 is matches(p9)  ->  S3" in res.stdout
+    out = tmp_path / "run"
+    res = cli("run", "--library", str(EXAMPLE), "--body", body, "--ticks", "400", "--out",
+              str(out), "--no-video", "--no-rerun", "--quiet")
+    assert res.returncode == 0, res.stderr
+    header = (out / "episode.csv").read_text().splitlines()[0].split(",")
+    assert header[2:8] == ["hunger", "play", "curiosity", "hunger_active", "play_active",
+                           "explore_active"]
+    assert "explore/S5/S3:p" in (out / "episode.csv").read_text()
