@@ -4,16 +4,29 @@ process paths, or ``validate`` a step library over bodies, rooms and seeds."""
 from __future__ import annotations
 
 import argparse
+import contextlib
+import logging
+import signal
 import sys
+import threading
 import time
+import traceback
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, NoReturn
 
 from embodied_pet import config as config_mod
-from embodied_pet.config import ConfigError
 from embodied_pet.core.library import LibraryError
+from embodied_pet.errors import (
+    EXIT_BAD_INPUT,
+    EXIT_SIMULATION,
+    EXIT_UNEXPECTED,
+    ConfigError,
+    Interrupted,
+    SimulationError,
+)
 
-EXIT_BAD_INPUT = 2
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -52,7 +65,18 @@ def _add_run_options(p: argparse.ArgumentParser) -> None:
                                      "balanced (shadows) or high (4x MSAA and shadows)")
     v.add_argument("--rerun-images", action="store_true",
                    help="also log the camera image to the recording")
+    p.add_argument("--trace", choices=config_mod.TRACE_MODES,
+                   help="what trace.jsonl records: full (default), summary (no anticipation "
+                        "and step_entered events) or off")
+    p.add_argument("--keep-failed", action="store_true",
+                   help="keep a failed run's partial folder as <out>.failed/ with the trace so "
+                        "far and failure.json")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    _add_debug(p)
+
+
+def _add_debug(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--debug", action="store_true", help="show full tracebacks")
 
 
 def parser() -> argparse.ArgumentParser:
@@ -62,6 +86,7 @@ def parser() -> argparse.ArgumentParser:
     explain = sub.add_parser("explain", help="print the library's process paths (steps, goals, "
                                              "anticipations, primitives) as trees")
     explain.add_argument("--library", help=LIBRARY_HELP)
+    _add_debug(explain)
     _add_validate_options(sub.add_parser(
         "validate", help="run a step library on many bodies, rooms and seeds; write metrics, "
                          "parity and a report; exit 1 if a criterion fails"))
@@ -93,6 +118,7 @@ def _add_validate_options(p: argparse.ArgumentParser) -> None:
                         "body's (default 0.1)")
     p.add_argument("--out", type=Path, required=True, help="the folder to write")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    _add_debug(p)
 
 
 def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
@@ -113,6 +139,8 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
         cfg["mujoco"]["room"] = args.room
     if args.play_off is not None:
         cfg["arbiter"]["play_off"] = args.play_off
+    if args.trace is not None:
+        cfg["trace"] = args.trace
     rec = cfg["record"]
     if args.no_video:
         rec["video"] = False
@@ -207,11 +235,14 @@ def _run(args: argparse.Namespace) -> int:
         bar = tqdm(total=cfg["ticks"], unit="tick", desc=f"{cfg['body']} pet", leave=False,
                    mininterval=0.2 if sys.stderr.isatty() else 15.0)
     try:
-        runner.run(cfg, out, recorders=runner.recorders_for(cfg),
-                   progress=(lambda _n: bar.update(1)) if bar else None)
+        ep = runner.run(cfg, out, recorders=runner.recorders_for(cfg),
+                        progress=(lambda _n: bar.update(1)) if bar else None,
+                        keep_failed=args.keep_failed, unique=args.out is None)
     finally:
         if bar is not None:
             bar.close()
+    assert ep.folder is not None
+    out = ep.folder
     print(f"run folder: {out}")
     for name in sorted(p.name for p in out.iterdir()):
         print(f"  {out / name}")
@@ -220,24 +251,72 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+@contextlib.contextmanager
+def _signals_stop_the_run() -> Iterator[None]:
+    """SIGINT, SIGTERM and SIGHUP raise :class:`Interrupted` (like Ctrl-C) while the command
+    runs, so every one of them stops the workers and ffmpeg and removes the temporary folder."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def stop(signum: int, _frame: object) -> None:
+        raise Interrupted(signum)
+
+    previous = {s: signal.signal(s, stop) for s in STOP_SIGNALS}
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+
+
+def _one_line(exc: BaseException) -> str:
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    notes = [n for n in getattr(exc, "__notes__", ()) if n.startswith("kept ")]
+    return text + "".join(f"; {n}" for n in notes)
+
+
+def _unexpected(exc: BaseException) -> int:
+    frames = traceback.extract_tb(exc.__traceback__)[-3:]
+    print("embodied-pet: unexpected error (this is a bug in embodied-pet; please report it with "
+          "the command you ran, and run it with --debug for the full traceback):",
+          file=sys.stderr)
+    print("".join(traceback.format_list(frames)).rstrip(), file=sys.stderr)
+    print(f"{type(exc).__name__}: {_one_line(exc)}", file=sys.stderr)
+    return EXIT_UNEXPECTED
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Entry point; returns the exit code (2 for bad input, with a one-line message)."""
+    """Entry point; returns the exit code (see :mod:`embodied_pet.errors`)."""
     argv = sys.argv[1:] if argv is None else argv
     if not argv or argv[0].startswith("-") and argv[0] not in ("-h", "--help"):
         argv = ["run", *argv]
     args = parser().parse_args(argv)
-    try:
-        if args.command == "explain":
-            return _explain(args)
-        if args.command == "validate":
-            return _validate(args)
-        return _run(args)
-    except (ConfigError, LibraryError) as exc:
-        print(f"embodied-pet: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        print("embodied-pet: interrupted; nothing was written", file=sys.stderr)
-        return 130
+    logging.getLogger("absl").setLevel(logging.ERROR)  # dm_control.mjcf's parser warnings
+    commands = {"explain": _explain, "validate": _validate, "run": _run}
+    with _signals_stop_the_run():
+        if args.debug:
+            return commands[args.command](args)
+        try:
+            return commands[args.command](args)
+        except (ConfigError, LibraryError) as exc:
+            print(f"embodied-pet: error: {_one_line(exc)}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        except SimulationError as exc:
+            print(f"embodied-pet: the simulation failed: {_one_line(exc)}", file=sys.stderr)
+            return EXIT_SIMULATION
+        except KeyboardInterrupt as exc:
+            code = exc.exit_code if isinstance(exc, Interrupted) else 128 + signal.SIGINT
+            name = signal.Signals(code - 128).name
+            kept = [n for n in getattr(exc, "__notes__", ()) if n.startswith("kept ")]
+            print(f"embodied-pet: interrupted ({name}); "
+                  + (kept[0] if kept else "nothing was written"), file=sys.stderr)
+            return code
+        except OSError as exc:  # a file or folder the user named or must fix
+            print(f"embodied-pet: error: {_one_line(exc)}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+        except Exception as exc:  # noqa: BLE001 - the last resort: a bug, reported as one
+            return _unexpected(exc)
 
 
 if __name__ == "__main__":

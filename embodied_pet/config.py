@@ -44,7 +44,7 @@ DEFAULTS: dict[str, Any] = {
     "library": DEFAULT_LIBRARY,
     "arbiter": {},  # the library's policies (the paper's), below
     "heading_tolerance_deg": 30.0,
-    "trace_detail": True,
+    "trace": "full",
     "grid": {},  # the layout and GridRates' defaults (the paper's rates), below
     "mujoco": {},  # MujocoSettings' defaults, below
     "record": {
@@ -59,6 +59,15 @@ DEFAULTS: dict[str, Any] = {
         "gl": None,
     },
 }
+
+TRACE_MODES = ("full", "summary", "off")
+"""full: every event; summary: without the anticipation and step_entered events; off: none."""
+
+MAX_TICKS = 10_000_000
+"""The longest episode (about 58 days of simulated time at 0.5 s a tick)."""
+MAX_SEED = 2**32 - 1
+MAX_FPS = 240
+MIN_FPS = 1
 
 CAMERAS = ("overview", "chase", "follow")
 """The pet scene's cameras (models/scene.xml, pet.xml)."""
@@ -122,10 +131,19 @@ def read(path: str | Path) -> dict[str, Any]:
         raise ConfigError(f"config file {str(p)!r} cannot be read: {exc.strerror}") from None
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
         raise ConfigError(f"config file {str(p)!r} is not valid JSON: {exc}") from None
+    except RecursionError:
+        raise ConfigError(f"config file {str(p)!r} is nested too deeply to be a configuration "
+                          "(see the fields of DEFAULTS in embodied_pet/config.py)") from None
     if not isinstance(data, dict):
         raise ConfigError(f"config file {str(p)!r} must hold a JSON object, got {type(data).__name__}")
     if isinstance(data.get("config"), dict) and "versions" in data:
         data = data["config"]  # a run's config.json: run it again
+    if "trace_detail" in data:  # the field's old name (true: full, false: summary)
+        detail = data.pop("trace_detail")
+        if not isinstance(detail, bool):
+            raise ConfigError(f"trace_detail must be true or false, got {detail!r} (or use "
+                              f"trace: one of {list(TRACE_MODES)})")
+        data.setdefault("trace", "full" if detail else "summary")
     return data
 
 
@@ -149,17 +167,17 @@ def _number(cfg: dict[str, Any], key: str, where: str, lo: float, hi: float,
         raise ConfigError(f"{where}{key} must be a number in [{lo}, {hi}]{extra}, got {value!r}")
 
 
-def _integer(cfg: dict[str, Any], key: str, lo: int) -> None:
+def _integer(cfg: dict[str, Any], key: str, lo: int, hi: int, where: str = "") -> None:
     value = cfg[key]
-    if not isinstance(value, int) or isinstance(value, bool) or value < lo:
-        raise ConfigError(f"{key} must be an integer >= {lo}, got {value!r}")
+    if not isinstance(value, int) or isinstance(value, bool) or not lo <= value <= hi:
+        raise ConfigError(f"{where}{key} must be an integer in [{lo}, {hi:,}], got {value!r}")
 
 
 def validate(cfg: dict[str, Any]) -> dict[str, Any]:
     """Check every field; return ``cfg`` unchanged or raise ConfigError."""
     check_one_of("body", cfg["body"], BODIES)
-    _integer(cfg, "ticks", 1)
-    _integer(cfg, "seed", 0)
+    _integer(cfg, "ticks", 1, MAX_TICKS)
+    _integer(cfg, "seed", 0, MAX_SEED)
     lib = library(cfg)
     arb = cfg["arbiter"]
     expected = arbiter_fields(lib.policies)
@@ -180,8 +198,7 @@ def validate(cfg: dict[str, Any]) -> dict[str, Any]:
                 f"the process would switch off before it switches on"
             )
     _number(cfg, "heading_tolerance_deg", "", 1.0, 89.0)
-    if not isinstance(cfg["trace_detail"], bool):
-        raise ConfigError(f"trace_detail must be true or false, got {cfg['trace_detail']!r}")
+    check_one_of("trace", cfg["trace"], TRACE_MODES)
     grid = cfg["grid"]
     from embodied_pet.bodies.grid.world import LAYOUTS
 
@@ -219,12 +236,8 @@ def _validate_record(rec: dict[str, Any]) -> None:
     if rec["rerun_images"] and not rec["video"]:
         raise ConfigError("record.rerun_images needs record.video: the images are the video's "
                           "frames (drop --no-video or --rerun-images)")
-    fps = rec["fps"]
-    if not isinstance(fps, (int, float)) or isinstance(fps, bool) or not 0 < fps <= 240:
-        raise ConfigError(f"record.fps must be a number in (0, 240], got {fps!r}")
-    every = rec["video_every"]
-    if not isinstance(every, int) or isinstance(every, bool) or every < 1:
-        raise ConfigError(f"record.video_every must be an integer >= 1, got {every!r}")
+    _number(rec, "fps", "record.", MIN_FPS, MAX_FPS)
+    _integer(rec, "video_every", 1, MAX_TICKS, "record.")
 
 
 def policies(cfg: dict[str, Any]) -> tuple[TriggerPolicy, ...]:

@@ -1,10 +1,53 @@
-"""Errors the command line reports as one line with exit code 2."""
+"""The errors a user can meet, each with its exit code (the README's table lists them).
 
+=====  ==================================================================================
+code   meaning
+=====  ==================================================================================
+0      done (``validate``: every criterion holds)
+1      ``validate``: a criterion failed; any command: an unexpected error (a bug: a short
+       traceback and a request to report it)
+2      bad input: arguments, config, step library, models, environment variables, a run
+       folder that cannot be written (a file in the way, read-only, full disk)
+3      the simulation failed: it diverged, the pet tipped over or left the room
+129    interrupted by SIGHUP (the terminal closed)
+130    interrupted by Ctrl-C (SIGINT)
+143    interrupted by SIGTERM (``docker stop``, systemd, CI cancellation)
+=====  ==================================================================================
+"""
+
+from __future__ import annotations
+
+import signal
 from collections.abc import Iterable
+
+EXIT_UNEXPECTED = 1
+EXIT_BAD_INPUT = 2
+EXIT_SIMULATION = 3
 
 
 class ConfigError(ValueError):
     """A configuration value is invalid; the message names the field and the allowed values."""
+
+
+class SimulationError(RuntimeError):
+    """The simulation failed (diverged, a watchdog fired); the message names the tick and the
+    simulated time. The run stops instead of resetting the state."""
+
+
+class Interrupted(KeyboardInterrupt):
+    """A signal that stops the run like Ctrl-C: SIGINT, SIGTERM or SIGHUP.
+
+    Attributes:
+        signum: the signal.
+    """
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+    @property
+    def exit_code(self) -> int:
+        return 128 + self.signum
 
 
 def check_one_of(field: str, value: object, allowed: Iterable[object]) -> None:

@@ -31,6 +31,7 @@ PROBE_TIMEOUT_S = 60.0
 """Longest a probe subprocess may take (llvmpipe start-up on a loaded machine is ~0.5 s)."""
 
 _log = logging.getLogger("embodied_pet")
+_PROBED: dict[str, GLInfo] = {}  # backends that passed their probe in this process
 
 _PROBE = r"""
 import json, mujoco
@@ -139,10 +140,19 @@ def _requested(requested: str | None) -> str | None:
 
 
 def _opengl_platform() -> str | None:
-    """The platform PyOpenGL fixed in this process (``egl``, ``osmesa``, ``glx``), or None."""
+    """The platform PyOpenGL fixed in this process (``egl``, ``osmesa``, ``glx``...), or None.
+
+    Read from the platform plugin PyOpenGL loaded: PyOpenGL 4 implements EGL with its
+    ``LinuxPlatform`` class, so the class's module does not name the platform.
+    """
     platform = sys.modules.get("OpenGL.platform")
     if platform is None or getattr(platform, "PLATFORM", None) is None:
         return None
+    plugins = sys.modules.get("OpenGL.plugins")
+    if plugins is not None and hasattr(plugins, "PlatformPlugin"):
+        loaded = [p.name for p in plugins.PlatformPlugin.all() if getattr(p, "loaded", False)]
+        if loaded:
+            return loaded[-1]
     return type(platform.PLATFORM).__module__.rsplit(".", 1)[-1]
 
 
@@ -205,11 +215,13 @@ def select(requested: str | None = None, probe: bool = True) -> GLInfo:
     failures: list[tuple[str, GLProbeError]] = []
     for backend in candidates:
         try:
-            info = probe_backend(backend)
+            cached = _PROBED.get(backend) if loaded == backend else None  # mujoco runs on it
+            info = cached or probe_backend(backend)
         except GLProbeError as err:
             failures.append((backend, err))
             continue
         _apply(backend)
+        _PROBED[backend] = info
         _log.info("GL backend %s: %s (%s)", backend, info.renderer, info.vendor)
         return info
     if want:

@@ -5,9 +5,9 @@ from __future__ import annotations
 import functools
 import platform
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Protocol
+from typing import IO, Any, Protocol
 
 from embodied_pet import config as config_mod
 from embodied_pet.bodies.factory import make_body
@@ -16,7 +16,8 @@ from embodied_pet.core.arbiter import Arbiter
 from embodied_pet.core.conditions import Tolerance
 from embodied_pet.core.library import StepLibrary
 from embodied_pet.core.trace import Trace
-from embodied_pet.record.episode import EpisodeTable, RunFolder, columns
+from embodied_pet.record.episode import EpisodeTable, columns
+from embodied_pet.record.run_folder import RunFolder
 
 
 class Recorder(Protocol):
@@ -38,7 +39,7 @@ class Episode:
     agent: Agent
     trace: Trace
     table: EpisodeTable
-    summary: dict[str, Any] = field(default_factory=dict)
+    folder: Path | None = None
 
     @property
     def needs(self) -> tuple[str, ...]:
@@ -59,8 +60,15 @@ class Episode:
         return dict(out)
 
 
-def build(cfg: dict[str, Any], record_trace: bool = True) -> Episode:
+def build(cfg: dict[str, Any], record_trace: bool = True, table_sink: IO[str] | None = None,
+          trace_sink: IO[str] | None = None) -> Episode:
     """Library, body, agent and trace for a validated configuration.
+
+    Args:
+        cfg: the configuration; ``cfg["trace"]`` says how much the trace records.
+        record_trace: False turns the trace off whatever the configuration says.
+        table_sink, trace_sink: files the episode table and the trace stream to as the run
+            goes (then only recent rows, and no events, stay in memory); None keeps them all.
 
     Raises:
         LibraryError: the body lacks a primitive or a need the library uses.
@@ -68,12 +76,14 @@ def build(cfg: dict[str, Any], record_trace: bool = True) -> Episode:
     library = config_mod.library(cfg)
     body = make_body(cfg)
     library.check(body.primitives, body.need_names, cfg["body"])
-    trace = Trace(enabled=record_trace, detail=cfg["trace_detail"])
+    mode = cfg["trace"] if record_trace else "off"
+    trace = Trace(enabled=mode != "off", detail=mode == "full", sink=trace_sink,
+                  keep=trace_sink is None)
     arbiter = Arbiter(config_mod.policies(cfg), trace)
     agent = Agent(body, library.make_processes(), arbiter, trace,
                   Tolerance(heading_deg=cfg["heading_tolerance_deg"]), library.derived_needs)
     table = EpisodeTable(columns(library.needs, [p.name for p in library.processes],
-                                 body.extra_columns))
+                                 body.extra_columns), sink=table_sink)
     return Episode(cfg, library, body, agent, trace, table)
 
 
@@ -90,19 +100,32 @@ def step(ep: Episode) -> None:
 
 
 def run(cfg: dict[str, Any], out: str | Path, recorders: Sequence[Recorder] = (),
-        progress: Callable[[int], None] | None = None) -> Episode:
+        progress: Callable[[int], None] | None = None, keep_failed: bool = False,
+        unique: bool = False) -> Episode:
     """Run an episode and write its folder; nothing reaches ``out`` if anything fails.
+
+    The episode table and the trace stream to their files in the run's temporary folder as the
+    run goes, so memory does not grow with the episode.
 
     Args:
         cfg: a validated configuration.
         out: the run folder.
         recorders: video or rerun writers that also watch the episode.
         progress: called with the number of ticks done after each tick.
+        keep_failed: keep a failed run's partial folder as ``<out>.failed/`` with the trace so
+            far and ``failure.json``.
+        unique: if ``out`` exists or another run holds it, write ``<out>-2``, ``<out>-3``...
+
+    Returns:
+        The episode; ``episode.folder`` is the run folder written.
     """
-    ep = build(cfg)
     started: list[Recorder] = []
-    try:
-        with RunFolder(out) as folder:
+    ep: Episode | None = None
+    with RunFolder(out, keep_failed=keep_failed, unique=unique) as folder, \
+            open(folder.file("episode.csv"), "w", newline="") as table_sink, \
+            open(folder.file("trace.jsonl"), "w") as trace_sink:
+        try:
+            ep = build(cfg, table_sink=table_sink, trace_sink=trace_sink)
             for rec in recorders:
                 started.append(rec)  # aborted on failure, even when start() itself fails
                 rec.start(ep, folder)
@@ -115,16 +138,29 @@ def run(cfg: dict[str, Any], out: str | Path, recorders: Sequence[Recorder] = ()
             ep.agent.close()
             for rec in recorders:
                 rec.finish(ep)
+            table_sink.close()
+            trace_sink.close()
             write_artifacts(ep, folder)
-    except BaseException:
-        for rec in started:
-            rec.abort()
-        raise
-    finally:
-        close = getattr(ep.body, "close", None)
-        if close is not None:
-            close()
+        except BaseException as exc:
+            for rec in started:
+                rec.abort()
+            folder.fail(failure(ep, exc))
+            raise
+    assert ep is not None
+    ep.folder = folder.path
     return ep
+
+
+def failure(ep: Episode | None, exc: BaseException) -> dict[str, Any]:
+    """What ``failure.json`` says: the error, where the episode stood, its last row."""
+    info: dict[str, Any] = {"error": f"{type(exc).__name__}: {exc}"}
+    if ep is not None:
+        info.update(tick=ep.agent.tick_count, sim_time=ep.body.time,
+                    needs={n: ep.agent.need(n) for n in ep.needs},
+                    active=ep.agent.arbiter.active_process, step=ep.agent.path)
+        if ep.table.rows:
+            info["last_row"] = dict(zip(ep.table.columns, ep.table.rows[-1], strict=True))
+    return info
 
 
 def recorders_for(cfg: dict[str, Any]) -> list[Recorder]:
@@ -149,23 +185,23 @@ def recorders_for(cfg: dict[str, Any]) -> list[Recorder]:
 
 
 def write_artifacts(ep: Episode, folder: RunFolder) -> None:
-    """episode.csv, trace.jsonl, config.json, the figures, and what the body adds (model.xml)."""
-    from embodied_pet.record.figures import fig4_needs, fig5_occurrences
+    """config.json, the figures (from the streamed episode.csv) and what the body adds
+    (model.xml); episode.csv and trace.jsonl are already written."""
+    from embodied_pet.record.figures import fig4_needs, fig5_occurrences, read_episode
 
-    folder.write_text("episode.csv", ep.table.to_csv())
-    folder.write_jsonl("trace.jsonl", ep.trace.events)
     folder.write_json("config.json", resolved_config(ep))
     body_name = ep.config["body"]
     processes = [(p.name, p.need, p.activity) for p in ep.library.processes]
-    fig4_needs(ep.table, ep.thresholds, folder.file("fig4_needs.png"),
+    geo = ep.body.figure_geometry()
+    series, counts = read_episode(folder.file("episode.csv"), processes, geo["cell"])
+    fig4_needs(series, ep.thresholds, folder.file("fig4_needs.png"),
                title=f"Needs and process triggers ({body_name} pet, seed {ep.config['seed']})",
                processes=processes)
-    geo = ep.body.figure_geometry()
     names = [p.activity for p in ep.library.processes if p.activity]
     activities = " and ".join(filter(None, (", ".join(names[:-1]), names[-1]))) if names else "-"
-    fig5_occurrences(ep.table, geo["food"], geo["extent"], geo["cell"],
-                     folder.file("fig5_occurrences.png"), walls=geo["walls"],
-                     title=f"Occurrences of {activities} ({body_name} pet)", processes=processes)
+    fig5_occurrences(counts, geo["food"], geo["extent"], folder.file("fig5_occurrences.png"),
+                     walls=geo["walls"], title=f"Occurrences of {activities} ({body_name} pet)",
+                     processes=processes)
     write_extra = getattr(ep.body, "write_artifacts", None)
     if write_extra is not None:
         write_extra(folder)

@@ -152,7 +152,7 @@ def presets(ep: Any, states: list[Any], repeats: int) -> None:
 
 def episode_rates(ticks: int, size: tuple[int, int], repeats: int) -> None:
     from embodied_pet import config, runner
-    from embodied_pet.record.episode import RunFolder
+    from embodied_pet.record.run_folder import RunFolder
     from embodied_pet.record.video_recorder import VideoRecorder
 
     def rate(video: bool) -> float:

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from embodied_pet import config, runner
-from embodied_pet.record.episode import RunFolder
+from embodied_pet.record.run_folder import RunFolder
 from embodied_pet.record.rerun_log import RerunRecorder
 
 

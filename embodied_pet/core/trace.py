@@ -34,8 +34,9 @@ set) marks a maintenance run: the process path had already reached its goal in t
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable
-from typing import Any
+from typing import IO, Any
 
 Event = dict[str, Any]
 
@@ -60,13 +61,19 @@ class Trace:
     Args:
         enabled: when False, :meth:`emit` is never called by the core (it checks ``enabled``),
             so a run without recording pays nothing for the trace.
-        detail: when False, the chatty ``anticipation`` and ``step_entered`` events are dropped.
+        detail: when False, the chatty ``anticipation`` and ``step_entered`` events are dropped
+            (a summary trace).
+        sink: a text file each event is written to as one JSON line when it is emitted.
+        keep: keep the events in :attr:`events` (False with a sink: memory stays flat).
     """
 
-    def __init__(self, enabled: bool = True, detail: bool = True) -> None:
+    def __init__(self, enabled: bool = True, detail: bool = True, sink: IO[str] | None = None,
+                 keep: bool = True) -> None:
         self.enabled = enabled
         self.detail = detail
         self.events: list[Event] = []
+        self._keep = keep
+        self._sink = sink
         self._listeners: list[Callable[[Event], None]] = []
         self.tick = 0
 
@@ -79,10 +86,13 @@ class Trace:
         if not self.detail and kind in ("anticipation", "step_entered"):
             return
         event: Event = {"tick": self.tick, "kind": kind, **fields}
-        self.events.append(event)
+        if self._keep:
+            self.events.append(event)
+        if self._sink is not None:
+            self._sink.write(json.dumps(event) + "\n")
         for listener in self._listeners:
             listener(event)
 
     def of_kind(self, kind: str) -> list[Event]:
-        """All events of one kind, in order."""
+        """All kept events of one kind, in order."""
         return [e for e in self.events if e["kind"] == kind]

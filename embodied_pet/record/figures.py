@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import csv
+from array import array
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import matplotlib
@@ -12,7 +14,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 from embodied_pet.record.colours import hex_colour
-from embodied_pet.record.episode import EpisodeTable
 
 PAPER_PROCESSES = (("hunger", "hunger", "eating"), ("play", "play", "playing"))
 """(process, need, consummatory activity) of the paper's pet, the default of both figures."""
@@ -20,22 +21,50 @@ PAPER_PROCESSES = (("hunger", "hunger", "eating"), ("play", "play", "playing"))
 _TRIGGER_LABELS = {"hunger": "eat"}  # the paper's Fig. 4 calls the hunger process "eating"
 
 
-def fig4_needs(table: EpisodeTable, thresholds: dict[str, Sequence[float]], path: Path,
+Series = Mapping[str, Sequence[float]]
+Occurrences = Mapping[str, Counter[tuple[float, float]]]
+
+
+def read_episode(path: Path, processes: Sequence[tuple[str, str, str]],
+                 cell: float) -> tuple[dict[str, array], dict[str, Counter[tuple[float, float]]]]:
+    """What the figures need from an ``episode.csv``, read in one pass with flat memory: the
+    tick, need and process series (compact arrays) and, per consummatory activity, how often
+    it happened at each ``cell``-wide place."""
+    needs = list(dict.fromkeys(n for _, n, _ in processes))
+    names = ["tick", *needs, *(f"{p}_active" for p, _, _ in processes)]
+    series = {name: array("d") for name in names}
+    counts: dict[str, Counter[tuple[float, float]]] = {a: Counter() for _, _, a in processes if a}
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        index = [header.index(n) for n in names]
+        x, y, act = header.index("x"), header.index("y"), header.index("activity")
+        for row in reader:
+            for name, i in zip(names, index, strict=True):
+                series[name].append(float(row[i]))
+            where = counts.get(row[act])
+            if where is not None:
+                where[(round(float(row[x]) / cell) * cell, round(float(row[y]) / cell) * cell)] += 1
+    return series, counts
+
+
+def fig4_needs(series: Series, thresholds: Mapping[str, Sequence[float]], path: Path,
                title: str = "",
                processes: Sequence[tuple[str, str, str]] = PAPER_PROCESSES) -> None:
     """Need levels (top) and the trigger state of each process below, one row each.
 
     Args:
+        series: ``tick``, each need and ``<process>_active`` over the episode.
         processes: (process, need, activity) of each process, in the table's order.
     """
-    t = table.column("tick")
+    t = series["tick"]
     needs = list(dict.fromkeys(need for _, need, _ in processes))
     fig, axes = plt.subplots(1 + len(processes), 1, figsize=(10, 4 + len(processes)),
                              sharex=True, gridspec_kw={"height_ratios": [3] + [1] * len(processes)})
     ax = axes[0]
     for need in needs:
         colour = hex_colour(need)
-        ax.plot(t, table.column(need), color=colour, lw=1.2, label=need)
+        ax.plot(t, series[need], color=colour, lw=1.2, label=need)
         for level in thresholds.get(need, ()):
             ax.axhline(level, color=colour, lw=0.6, ls="--", alpha=0.6)
     ax.set_ylim(-0.02, 1.02)
@@ -43,8 +72,7 @@ def fig4_needs(table: EpisodeTable, thresholds: dict[str, Sequence[float]], path
     ax.legend(loc="upper right", ncols=len(needs), fontsize=8)
     ax.set_title(title or "Needs and process triggers")
     for ax, (name, need, _) in zip(axes[1:], processes, strict=True):
-        ax.step(t, [int(v) for v in table.column(f"{name}_active")], where="post",
-                color=hex_colour(need))
+        ax.step(t, series[f"{name}_active"], where="post", color=hex_colour(need))
         ax.set_ylim(-0.2, 1.2)
         ax.set_yticks([0, 1])
         ax.set_ylabel(f"{_TRIGGER_LABELS.get(name, name)}\ntrigger")
@@ -54,29 +82,25 @@ def fig4_needs(table: EpisodeTable, thresholds: dict[str, Sequence[float]], path
     plt.close(fig)
 
 
-def fig5_occurrences(table: EpisodeTable, food: Sequence[tuple[float, float]],
-                     extent: tuple[float, float, float, float], cell: float, path: Path,
+def fig5_occurrences(counts: Occurrences, food: Sequence[tuple[float, float]],
+                     extent: tuple[float, float, float, float], path: Path,
                      walls: Sequence[tuple[float, float, float, float]] = (),
                      title: str = "",
                      processes: Sequence[tuple[str, str, str]] = PAPER_PROCESSES) -> None:
     """Where the agent ate (purple) and played (red), or did each process's consummatory
-    activity in its need's colour: circle area grows with the count at a cell.
+    activity in its need's colour: circle area grows with the count at a place.
 
-    Transit (moving, idle) is left out. ``extent`` is (xmin, xmax, ymin, ymax); ``walls`` are
-    rectangles (x, y, width, height) drawn in grey; ``cell`` bins positions.
+    Transit (moving, idle) is left out. ``counts``: per activity, ticks per place (see
+    :func:`read_episode`); ``extent`` is (xmin, xmax, ymin, ymax); ``walls`` are rectangles
+    (x, y, width, height) drawn in grey.
     """
-    xs, ys, acts = table.column("x"), table.column("y"), table.column("activity")
     colours = {activity: hex_colour(need) for _, need, activity in processes if activity}
-    counts: dict[str, Counter[tuple[float, float]]] = {a: Counter() for a in colours}
-    for x, y, a in zip(xs, ys, acts):
-        if a in counts:
-            counts[a][(round(x / cell) * cell, round(y / cell) * cell)] += 1
     fig, ax = plt.subplots(figsize=(6.5, 6.5 * (extent[3] - extent[2]) / (extent[1] - extent[0])))
     for (wx, wy, ww, wh) in walls:
         ax.add_patch(plt.Rectangle((wx, wy), ww, wh, color="0.6"))
     biggest = max([c for cnt in counts.values() for c in cnt.values()] or [1])
     for activity, colour in colours.items():
-        cnt = counts[activity]
+        cnt = counts.get(activity, Counter())
         if cnt:
             px, py = zip(*cnt)
             sizes = [600.0 * c / biggest for c in cnt.values()]

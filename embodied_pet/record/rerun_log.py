@@ -16,11 +16,17 @@ from __future__ import annotations
 import hashlib
 import io
 import json
+import os
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+# rerun's own log (Rust) would print a second line beside ours when a write fails, e.g. on a
+# full disk; the recorder reports its failures itself. RUST_LOG set by the user wins.
+os.environ.setdefault("RUST_LOG", "off")
+
 import rerun as rr
 import rerun.blueprint as rrb
 from rerun.components import FillMode, InterpolationMode
@@ -134,7 +140,8 @@ class RerunRecorder:
         self._needs = tuple(episode.needs)
         self._processes = tuple((p.name, p.need) for p in episode.library.processes)
         self._body_series = [c for c in ("soc", "upright") if c in self._col]
-        self._sent = len(episode.table.rows)
+        self._rows: list[tuple[Any, ...]] = []  # rows not sent yet
+        self._last: tuple[Any, ...] | None = None
         self._first: tuple[int, float] | None = None
         self._poses: list[list[float]] = []
         self._frames: list[tuple[int, float, bytes]] = []
@@ -147,22 +154,23 @@ class RerunRecorder:
     def on_tick(self, episode: Any) -> None:
         """Buffer this tick's poses (and camera frame); send a chunk every ``chunk_ticks``."""
         self._poses.append(self._sample())
-        rows = episode.table.rows
-        tick = rows[-1][self._col["tick"]]
+        row = self._last = episode.table.rows[-1]
+        self._rows.append(row)
+        tick = row[self._col["tick"]]
         if self.images and tick % self.image_every == 0:
             frame = self.frame_source()  # type: ignore[misc]
             if frame is not None:
-                self._frames.append((tick, rows[-1][self._col["time"]], _jpeg(frame)))
-        if len(rows) - self._sent >= self.chunk_ticks:
-            self._send(self._stream, rows)
+                self._frames.append((tick, row[self._col["time"]], _jpeg(frame)))
+        if len(self._rows) >= self.chunk_ticks:
+            self._send(self._stream)
 
     def finish(self, episode: Any) -> None:
         """Send what is buffered and the thresholds, flush, and close the file (with its footer)."""
-        rec, rows = self._stream, episode.table.rows
-        self._send(rec, rows, final=True)
-        if self._first is not None:  # thresholds: constant lines from the first to the last tick
-            ticks = np.array([self._first[0], rows[-1][self._col["tick"]]])
-            times = np.array([self._first[1], rows[-1][self._col["time"]]], np.float64)
+        rec, last = self._stream, self._last
+        self._send(rec, final=True)
+        if self._first is not None and last is not None:  # thresholds: first to last tick
+            ticks = np.array([self._first[0], last[self._col["tick"]]])
+            times = np.array([self._first[1], last[self._col["time"]]], np.float64)
             for name, (_, level) in self._thresholds.items():
                 rec.send_columns(f"needs/thresholds/{name}", _index(ticks, times),
                                  rr.Scalars.columns(scalars=np.full(2, level)))
@@ -224,10 +232,10 @@ class RerunRecorder:
         for name in self._body_series:
             log(f"body/{name}", rr.SeriesLines(names=name))
 
-    def _send(self, rec: rr.RecordingStream, rows: list[tuple[Any, ...]],
-              final: bool = False) -> None:
-        """Send rows ``[self._sent:]`` with their buffered poses, frames and events as columns."""
-        chunk, c = rows[self._sent:], self._col
+    def _send(self, rec: rr.RecordingStream, final: bool = False) -> None:
+        """Send the buffered rows with their poses, frames and events as columns."""
+        chunk, c = self._rows, self._col
+        self._rows = []
         if chunk:
             cols = list(zip(*chunk, strict=True))
             ticks = np.asarray(cols[c["tick"]], np.int64)
@@ -254,9 +262,8 @@ class RerunRecorder:
                              rr.Transform3D.columns(translation=ball_xyz, quaternion=ball_q))
             self._send_trail(rec, ticks, times, pet_xyz, final)
             self._send_steps(rec, ticks, times, cols[c["step"]])
-            self._sent = len(rows)
-        if self._events and rows:  # events of agent.close() may come after the last chunk
-            ref = chunk or rows[-1:]
+        if self._events and self._last is not None:  # agent.close()'s come after the last row
+            ref = chunk or [self._last]
             self._send_events(rec, np.array([r[c["tick"]] for r in ref], np.int64),
                               np.array([r[c["time"]] for r in ref], np.float64))
         if self._frames:

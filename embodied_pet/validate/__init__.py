@@ -179,7 +179,7 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = ("grid", "m
     results = run_jobs(jobs, backend, workers, ray_address, note)
     report = Report(library, jobs, results, chosen, parity_margin)
     if out is not None:
-        from embodied_pet.record.episode import RunFolder
+        from embodied_pet.record.run_folder import RunFolder
 
         with RunFolder(out) as folder:
             if videos == "worst":

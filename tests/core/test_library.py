@@ -33,7 +33,7 @@ def test_fresh_processes_share_the_step_objects_but_not_their_logs():
     first, second = pet.LIBRARY.make_processes(), pet.LIBRARY.make_processes()
     assert first[0].path[0] is second[0].path[0] is pet.S0
     first[0].adaptation_log.append({"kind": "adaptation"})
-    assert second[0].adaptation_log == []
+    assert not second[0].adaptation_log
 
 
 def test_a_step_reading_an_undeclared_primitive_is_rejected_naming_it():

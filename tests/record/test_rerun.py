@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import csv
+import json
 import os
 import re
 import shutil
@@ -17,7 +19,7 @@ import numpy as np
 import pytest
 
 from embodied_pet import config, runner
-from embodied_pet.record.episode import RunFolder
+from embodied_pet.record.run_folder import RunFolder
 from embodied_pet.record.rerun_log import RerunRecorder, event_text, recording_id
 
 RERUN = shutil.which("rerun") or str(Path(sys.executable).parent / "rerun")
@@ -44,6 +46,11 @@ class Recorded:
     episode: Any
     rrd: Path
     rows: Counter[tuple[str, str]]  # (entity, component) -> rows over all chunks
+    events: list[dict[str, Any]]  # trace.jsonl
+    steps: list[str]  # episode.csv's step column
+
+    def of_kind(self, kind: str) -> list[dict[str, Any]]:
+        return [e for e in self.events if e["kind"] == kind]
 
     def log_rows(self, entity: str) -> list[tuple[str, str]]:
         """(level, text) of every row of a TextLog entity, from ``rrd print -vvv``."""
@@ -68,7 +75,10 @@ def record(tmp: Path, body: str, **recorder: Any) -> Recorded:
         if m:
             for component in m.group(3).split():
                 rows[(m.group(2), component)] += int(m.group(1))
-    return Recorded(ep, rrd, rows)
+    events = [json.loads(line) for line in (tmp / body / "trace.jsonl").read_text().splitlines()]
+    with open(tmp / body / "episode.csv", newline="") as f:
+        steps = [row["step"] for row in csv.DictReader(f)]
+    return Recorded(ep, rrd, rows, events, steps)
 
 
 @pytest.fixture(scope="module")
@@ -150,7 +160,7 @@ def test_recording_carries_a_default_blueprint(run: Recorded) -> None:
 
 
 def test_step_log_has_a_row_for_each_change_of_the_step_path(run: Recorded) -> None:
-    steps = run.episode.table.column("step")
+    steps = run.steps
     changes = 1 + sum(a != b for a, b in zip(steps, steps[1:], strict=False))
     logged = run.log_rows("/log/steps")
     assert len(logged) == changes
@@ -159,7 +169,7 @@ def test_step_log_has_a_row_for_each_change_of_the_step_path(run: Recorded) -> N
 
 def test_every_conflict_is_a_warning_naming_step_source_expected_and_observed(
         run: Recorded) -> None:
-    conflicts = run.episode.trace.of_kind("conflict")
+    conflicts = run.of_kind("conflict")
     assert conflicts, "the scenario should produce conflicts"
     logged = [(lvl, t) for lvl, t in run.log_rows("/log/events") if t.startswith("conflict in")]
     assert len(logged) == len(conflicts)
@@ -170,14 +180,14 @@ def test_every_conflict_is_a_warning_naming_step_source_expected_and_observed(
 
 
 def test_every_adaptation_is_an_info_event(run: Recorded) -> None:
-    adaptations = run.episode.trace.of_kind("adaptation")
+    adaptations = run.of_kind("adaptation")
     logged = [lvl for lvl, t in run.log_rows("/log/events") if t.startswith("adaptation in")]
     assert adaptations and len(logged) == len(adaptations)
     assert set(logged) == {"INFO"}
 
 
 def test_process_switches_are_events(run: Recorded) -> None:
-    kinds = Counter(e["kind"] for e in run.episode.trace.events)
+    kinds = Counter(e["kind"] for e in run.events)
     logged = [t for _, t in run.log_rows("/log/events") if t.startswith("process ")]
     assert len(logged) == kinds["process_on"] + kinds["process_off"]
 

@@ -1,0 +1,285 @@
+"""Every failure a user can meet: one line, a documented exit code, no debris; signals; locks;
+streamed artefacts that match the in-memory ones; two episodes in one process."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from embodied_pet import cli as cli_mod
+from embodied_pet import config, runner
+from embodied_pet.errors import EXIT_BAD_INPUT, EXIT_UNEXPECTED
+
+LIBS = Path(__file__).parent / "validate" / "libs"
+MODELS = Path(__file__).parents[1] / "models"
+
+
+def cli(*args: str, env: dict | None = None, **kw) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "embodied_pet.cli", *args], capture_output=True,
+                          text=True, check=False, env={**os.environ, **(env or {})}, **kw)
+
+
+def one_line(res: subprocess.CompletedProcess) -> str:
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in res.stderr, res.stderr
+    return lines[0]
+
+
+def debris(parent: Path) -> list[str]:
+    return sorted(p.name for p in parent.iterdir() if p.name.startswith("."))
+
+
+GRID = ("run", "--body", "grid", "--quiet", "--no-video", "--no-rerun")
+
+
+# -- exit 2: bad input, the environment, the run folder ----------------------------------------
+
+@pytest.mark.parametrize("args,says", [
+    (["--ticks", "10000000000000"], "ticks must be an integer in [1, 10,000,000]"),
+    (["--seed", "-3"], "seed must be an integer in [0, 4,294,967,295]"),
+    (["--fps", "1e-7"], "record.fps must be a number in [1, 240]"),
+    (["--trace", "some"], "invalid choice: 'some'"),
+])
+def test_values_out_of_bounds_exit_2(tmp_path, args, says):
+    res = cli(*GRID, "--out", str(tmp_path / "run"), *args)
+    assert res.returncode == EXIT_BAD_INPUT and says in one_line(res)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_config_nested_too_deeply_exits_2(tmp_path):
+    deep = tmp_path / "deep.json"
+    deep.write_text('{"a":' * 200_000 + "1" + "}" * 200_000)
+    res = cli(*GRID, "--config", str(deep), "--out", str(tmp_path / "run"))
+    assert res.returncode == EXIT_BAD_INPUT and "nested too deeply" in one_line(res)
+
+
+def test_an_out_below_a_file_exits_2(tmp_path):
+    (tmp_path / "afile").write_text("x")
+    res = cli(*GRID, "--ticks", "5", "--out", str(tmp_path / "afile" / "run"))
+    assert res.returncode == EXIT_BAD_INPUT and "a file is in the way" in one_line(res)
+
+
+def test_an_out_on_a_read_only_file_system_exits_2(tmp_path):
+    res = cli(*GRID, "--ticks", "5", "--out", "/sys/kernel/embodied-pet-run")
+    assert res.returncode == EXIT_BAD_INPUT
+    assert "cannot write the run folder '/sys/kernel/embodied-pet-run'" in one_line(res)
+
+
+def test_a_full_disk_exits_2_and_leaves_nothing(tmp_path, monkeypatch, capsys):
+    """A run folder whose writes fail with ENOSPC (as on a full disk)."""
+    import errno
+
+    def full(*_a, **_k):
+        raise OSError(errno.ENOSPC, "No space left on device", "fig4_needs.png")
+
+    monkeypatch.setattr(runner, "write_artifacts", full)
+    code = cli_mod.main([*GRID, "--ticks", "20", "--out", str(tmp_path / "run")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == EXIT_BAD_INPUT and len(err) == 1 and "the disk is full" in err[0]
+    assert list(tmp_path.iterdir()) == []
+
+
+def _models(tmp_path: Path, edit) -> Path:
+    folder = tmp_path / "models"
+    folder.mkdir()
+    for name in ("pet.xml", "room.xml", "scene.xml"):
+        (folder / name).write_text((MODELS / name).read_text())
+    edit(folder)
+    return folder
+
+
+@pytest.mark.parametrize("case,edit", [
+    ("missing", None),
+    ("broken", lambda f: (f / "pet.xml").write_text((f / "pet.xml").read_text() + "<geom")),
+    ("nan", lambda f: (f / "pet.xml").write_text(
+        (f / "pet.xml").read_text().replace('mass="1.4"', 'mass="nan"'))),
+    ("pet-less", lambda f: (f / "scene.xml").write_text(
+        (f / "scene.xml").read_text().replace('<include file="pet.xml"/>', ""))),
+])
+def test_models_that_cannot_be_used_exit_2_naming_the_folder(tmp_path, case, edit):
+    folder = tmp_path / "nowhere" if edit is None else _models(tmp_path, edit)
+    out = tmp_path / "run"
+    res = cli("run", "--ticks", "5", "--no-video", "--no-rerun", "--quiet", "--out", str(out),
+              env={"EMBODIED_PET_MODELS": str(folder)})
+    assert res.returncode == EXIT_BAD_INPUT
+    line = one_line(res)
+    assert str(folder) in line and "EMBODIED_PET_MODELS" in line
+    assert not out.exists() and debris(tmp_path) == []
+
+
+# -- exit 1: a bug; --debug -------------------------------------------------------------------
+
+def test_an_unexpected_error_exits_1_with_a_short_traceback_and_a_request_to_report():
+    res = cli(*GRID, "--library", str(LIBS / "raises_later.py"), "--ticks", "100", "--out",
+              "/tmp/never-written-embodied-pet")
+    assert res.returncode == EXIT_UNEXPECTED
+    assert "this is a bug in embodied-pet; please report it" in res.stderr
+    assert "RuntimeError: brittle step broke" in res.stderr
+    assert len(res.stderr.splitlines()) <= 10
+    assert not Path("/tmp/never-written-embodied-pet").exists()
+
+
+def test_debug_shows_the_full_traceback(tmp_path):
+    res = cli(*GRID, "--debug", "--ticks", "0", "--out", str(tmp_path / "run"))
+    assert res.returncode == 1 and "Traceback (most recent call last)" in res.stderr
+    assert "ConfigError" in res.stderr
+
+
+# -- --keep-failed ------------------------------------------------------------------------------
+
+def test_keep_failed_keeps_the_partial_run_with_its_trace_and_a_failure_report(tmp_path):
+    out = tmp_path / "run"
+    res = cli(*GRID, "--library", str(LIBS / "raises_later.py"), "--ticks", "100",
+              "--keep-failed", "--out", str(out))
+    assert res.returncode == EXIT_UNEXPECTED
+    kept = tmp_path / "run.failed"
+    assert not out.exists() and kept.is_dir() and f"kept the partial run in {kept}" in res.stderr
+    failure = json.loads((kept / "failure.json").read_text())
+    assert failure["error"].startswith("RuntimeError: brittle step broke")
+    tick = failure["tick"]
+    rows = (kept / "episode.csv").read_text().splitlines()
+    assert 0 < tick < 100 and len(rows) == tick + 1  # the header and every tick before it
+    events = [json.loads(line) for line in (kept / "trace.jsonl").read_text().splitlines()]
+    assert events and tick - 2 <= events[-1]["tick"] <= tick  # the trace up to the failing tick
+    assert debris(tmp_path) == []
+
+
+def test_without_keep_failed_a_failed_run_leaves_nothing(tmp_path):
+    res = cli(*GRID, "--library", str(LIBS / "raises_later.py"), "--ticks", "100",
+              "--out", str(tmp_path / "run"))
+    assert res.returncode == EXIT_UNEXPECTED and list(tmp_path.iterdir()) == []
+
+
+# -- signals, locks, debris ---------------------------------------------------------------------
+
+def _session_alive(sid: int) -> list[int]:
+    alive = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if fields[0] != "Z" and int(fields[3]) == sid:
+            alive.append(int(stat.parent.name))
+    return alive
+
+
+def _start_mujoco_run(out: Path) -> subprocess.Popen:
+    """A MuJoCo run with video (ffmpeg) and rerun, in its own session; returns once it writes
+    its video into its temporary folder."""
+    proc = subprocess.Popen([sys.executable, "-m", "embodied_pet.cli", "run", "--ticks", "4000",
+                             "--out", str(out), "--quiet"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.monotonic() + 60
+    while not list(out.parent.glob(f".{out.name}.*.tmp/.video.*.partial.mp4")):
+        assert time.monotonic() < deadline and proc.poll() is None, "the run never started"
+        time.sleep(0.1)
+    return proc
+
+
+@pytest.mark.parametrize("sig,code", [(signal.SIGTERM, 143), (signal.SIGHUP, 129)])
+def test_sigterm_and_sighup_stop_the_run_ffmpeg_included_and_leave_nothing(tmp_path, sig, code):
+    proc = _start_mujoco_run(tmp_path / "run")
+    time.sleep(1.0)
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == code, err
+    assert f"interrupted ({signal.Signals(sig).name}); nothing was written" in err
+    time.sleep(0.3)
+    assert _session_alive(proc.pid) == []  # ffmpeg is gone too
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_after_a_sigkill_the_next_run_removes_the_dead_runs_temporary_folder(tmp_path):
+    proc = _start_mujoco_run(tmp_path / "run")
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.communicate(timeout=30)
+    assert any(name.endswith(".tmp") for name in debris(tmp_path))
+    res = cli(*GRID, "--ticks", "5", "--out", str(tmp_path / "other"))
+    assert res.returncode == 0, res.stderr
+    assert debris(tmp_path) == [] and sorted(p.name for p in tmp_path.iterdir()) == ["other"]
+
+
+def test_a_second_run_into_a_folder_a_live_run_holds_is_refused(tmp_path):
+    out = tmp_path / "run"
+    proc = _start_mujoco_run(out)
+    try:
+        res = cli(*GRID, "--ticks", "5", "--out", str(out))
+        assert res.returncode == EXIT_BAD_INPUT
+        assert f"is being written by another run (pid {proc.pid})" in one_line(res)
+    finally:
+        os.killpg(proc.pid, signal.SIGTERM)
+        proc.communicate(timeout=60)
+
+
+def test_default_run_folder_names_never_collide(tmp_path):
+    procs = [subprocess.Popen([sys.executable, "-m", "embodied_pet.cli", *GRID, "--ticks", "5"],
+                              cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+             for _ in range(6)]
+    for p in procs:
+        p.communicate(timeout=120)
+        assert p.returncode == 0
+    folders = [p for p in (tmp_path / "runs").iterdir() if not p.name.startswith(".")]
+    assert len(folders) == 6 and debris(tmp_path / "runs") == []
+
+
+# -- streaming and the trace option -------------------------------------------------------------
+
+@pytest.mark.parametrize("body", ["grid", "mujoco"])
+def test_streamed_files_are_the_bytes_an_in_memory_episode_gives(tmp_path, body):
+    cfg = config.validate({**config.defaults(), "body": body, "ticks": 150, "seed": 2})
+    cfg["record"].update(video=False, rerun=False)
+    runner.run(cfg, tmp_path / "run")
+    ep = runner.simulate(cfg)
+    assert (tmp_path / "run" / "episode.csv").read_text() == ep.table.to_csv()
+    assert (tmp_path / "run" / "trace.jsonl").read_text() == "".join(
+        json.dumps(e) + "\n" for e in ep.trace.events)
+
+
+def test_a_streamed_table_keeps_only_recent_rows_in_memory(tmp_path):
+    cfg = config.validate({**config.defaults(), "body": "grid", "ticks": 3000})
+    cfg["record"].update(video=False, rerun=False)
+    ep = runner.run(cfg, tmp_path / "run")
+    assert ep.table.count == 3000 and len(ep.table.rows) < 2000 and ep.trace.events == []
+    assert len((tmp_path / "run" / "episode.csv").read_text().splitlines()) == 3001
+
+
+@pytest.mark.parametrize("mode,kinds", [("off", set()), ("summary", {"anticipation", "step_entered"}),
+                                        ("full", set())])
+def test_the_trace_option_says_what_trace_jsonl_records(tmp_path, mode, kinds):
+    out = tmp_path / "run"
+    assert cli(*GRID, "--ticks", "200", "--trace", mode, "--out", str(out)).returncode == 0
+    events = [json.loads(line) for line in (out / "trace.jsonl").read_text().splitlines()]
+    seen = {e["kind"] for e in events}
+    if mode == "off":
+        assert events == []
+    elif mode == "summary":
+        assert seen and not seen & kinds and "step_done" in seen
+    else:
+        assert {"anticipation", "step_entered", "step_done"} <= seen
+
+
+# -- two episodes in one process ---------------------------------------------------------------
+
+def test_episodes_one_after_another_in_one_process(tmp_path):
+    code = """
+import sys
+from embodied_pet import cli
+out = sys.argv[1]
+codes = [cli.main(["run", "--body", "grid", "--ticks", "20", "--out", out + "/a", "--quiet"]),
+         cli.main(["run", "--ticks", "20", "--out", out + "/b", "--quiet", "--no-rerun"]),
+         cli.main(["run", "--ticks", "20", "--out", out + "/c", "--quiet", "--no-rerun"])]
+print(codes)
+"""
+    res = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True,
+                         text=True, check=False)
+    assert res.stdout.strip().splitlines()[-1] == "[0, 0, 0]", res.stderr
+    for name in "abc":
+        assert (tmp_path / name / "video.mp4").stat().st_size > 0
