@@ -9,6 +9,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
@@ -48,6 +49,38 @@ def read_episode(path: Path, processes: Sequence[tuple[str, str, str]],
     return series, counts
 
 
+PLOT_POINTS = 2000
+"""A need line is drawn from at most about twice this many points (its min and max per bucket),
+so the figure of a long episode costs no more memory than a short one's and looks the same."""
+
+
+def envelope(t: Sequence[float], v: Sequence[float],
+             buckets: int = PLOT_POINTS) -> tuple[np.ndarray, np.ndarray]:
+    """The points of a line that show its shape: all of them if few, else the minimum and
+    maximum of each of ``buckets`` equal runs of points, in their order."""
+    t_arr, v_arr = np.asarray(t, float), np.asarray(v, float)
+    n = len(v_arr)
+    if n <= 2 * buckets:
+        return t_arr, v_arr
+    edges = np.linspace(0, n, buckets + 1).astype(int)
+    keep = [0, n - 1]
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        chunk = v_arr[a:b]
+        keep += [a + int(np.argmin(chunk)), a + int(np.argmax(chunk))]
+    idx = np.unique(keep)
+    return t_arr[idx], v_arr[idx]
+
+
+def changes(t: Sequence[float], v: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
+    """The points of a step series where it changes (and its ends): the same step plot."""
+    t_arr, v_arr = np.asarray(t, float), np.asarray(v, float)
+    if len(v_arr) < 3:
+        return t_arr, v_arr
+    idx = np.flatnonzero(np.diff(v_arr)) + 1
+    idx = np.unique(np.concatenate(([0], idx, [len(v_arr) - 1])))
+    return t_arr[idx], v_arr[idx]
+
+
 def fig4_needs(series: Series, thresholds: Mapping[str, Sequence[float]], path: Path,
                title: str = "",
                processes: Sequence[tuple[str, str, str]] = PAPER_PROCESSES) -> None:
@@ -64,7 +97,7 @@ def fig4_needs(series: Series, thresholds: Mapping[str, Sequence[float]], path: 
     ax = axes[0]
     for need in needs:
         colour = hex_colour(need)
-        ax.plot(t, series[need], color=colour, lw=1.2, label=need)
+        ax.plot(*envelope(t, series[need]), color=colour, lw=1.2, label=need)
         for level in thresholds.get(need, ()):
             ax.axhline(level, color=colour, lw=0.6, ls="--", alpha=0.6)
     ax.set_ylim(-0.02, 1.02)
@@ -72,7 +105,7 @@ def fig4_needs(series: Series, thresholds: Mapping[str, Sequence[float]], path: 
     ax.legend(loc="upper right", ncols=len(needs), fontsize=8)
     ax.set_title(title or "Needs and process triggers")
     for ax, (name, need, _) in zip(axes[1:], processes, strict=True):
-        ax.step(t, series[f"{name}_active"], where="post", color=hex_colour(need))
+        ax.step(*changes(t, series[f"{name}_active"]), where="post", color=hex_colour(need))
         ax.set_ylim(-0.2, 1.2)
         ax.set_yticks([0, 1])
         ax.set_ylabel(f"{_TRIGGER_LABELS.get(name, name)}\ntrigger")
