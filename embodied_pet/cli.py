@@ -27,6 +27,10 @@ from embodied_pet.errors import (
 )
 
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+WEB_VIEWER = ("http://127.0.0.1:9090/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A9876%2Fproxy"
+              "&renderer=webgl")
+"""The web viewer that ``rerun --serve-web`` hosts, with WebGL (WebGPU on a software
+rasterizer runs out of buffer space)."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -247,7 +251,10 @@ def _run(args: argparse.Namespace) -> int:
     for name in sorted(p.name for p in out.iterdir()):
         print(f"  {out / name}")
     if (out / "recording.rrd").exists():
-        print(f"open the recording with:  rerun {out / 'recording.rrd'}")
+        rrd = out / "recording.rrd"
+        print(f"open the recording with:  rerun {rrd}")
+        print(f"no display? serve it to a browser:  rerun --serve-web --bind 127.0.0.1 {rrd}  "
+              f"then open {WEB_VIEWER}")
     return 0
 
 

@@ -2,14 +2,16 @@
 
 The overlay occupies a strip at the top of the frame (:func:`layout` gives its geometry for a
 frame size and the needs shown; it is computed once per size). Need bars use the figures' colours
-(hunger purple, play red); a white tick marks each threshold level; the bar of the active
-process's need has a white frame.
+(hunger purple, play red); a white tick marks each threshold level, a wide yellow one a threshold
+the need crossed a moment ago; the bar of the active process's need has a white frame. The last
+row says *why*: the latest conflict and what the step did about it, for a few seconds.
 Text uses Pillow's default font at a size that scales with the frame width (legible from
 320x240). Drawing touches only the strip: about 0.3-0.6 ms per 640x480 frame.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -24,6 +26,8 @@ NEED_ORDER = ("hunger", "play")
 TEXT = (240, 240, 240)
 DIM = (150, 150, 150)
 BAR_BACK = (45, 45, 45)
+CROSSED = (255, 214, 0)
+WHY = (255, 190, 120)
 
 
 @dataclass(frozen=True)
@@ -49,6 +53,8 @@ class HudState:
     time: float
     activity: str = ""
     active_need: str | None = None
+    why: str = ""
+    crossed: Mapping[str, Sequence[float]] = dataclasses.field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -58,7 +64,8 @@ class Layout:
     Attributes:
         height: rows of the frame the strip covers.
         font_px: font size.
-        rows: y of each text row's top: one per need (at least two), then the step row.
+        rows: y of each text row's top: one per need (at least two), then the step row and
+            the why row.
         bars: need name -> the bar's box.
         values_x: x where each bar's value text starts.
         right_x: x where the right column's text starts.
@@ -88,7 +95,7 @@ def layout(size: tuple[int, int], needs: tuple[str, ...] = NEED_ORDER) -> Layout
     px = max(10, round(w / 46))
     pad = max(2, px // 4)
     row_h = px + pad + 1
-    rows = tuple(pad + i * row_h for i in range(max(2, len(needs)) + 1))
+    rows = tuple(pad + i * row_h for i in range(max(2, len(needs)) + 2))
     f = font(px)
     label_w = int(max(f.getlength(f"{need} ") for need in (*needs, "hunger"))) + pad
     value_w = int(f.getlength(" 0.00")) + pad
@@ -174,9 +181,12 @@ def draw_hud(frame: np.ndarray, state: HudState) -> np.ndarray:
         strip[y0 - 1:y1 + 1, x0 - 1:x1 + 1] = TEXT if active else BAR_BACK  # the frame
         strip[y0:y1, x0:x1] = BAR_BACK
         strip[y0:y1, x0:x0 + round(value * (x1 - x0))] = need_colour(need)
+        crossed = state.crossed.get(need, ())
         for level in state.thresholds.get(need, ()):
-            tx = x0 + round(min(max(level, 0.0), 1.0) * (x1 - x0)) - tick_w // 2
-            strip[max(0, y0 - 2):y1 + 2, max(0, tx):tx + tick_w] = 255
+            hot = any(abs(level - c) < 1e-9 for c in crossed)
+            width, grow = (3 * tick_w, 3) if hot else (tick_w, 2)
+            tx = x0 + round(min(max(level, 0.0), 1.0) * (x1 - x0)) - width // 2
+            strip[max(0, y0 - grow):y1 + grow, max(0, tx):tx + width] = CROSSED if hot else 255
         _text(strip, lay.values_x, lay.rows[i], f"{value:.2f}", px, TEXT)
     right_w = w - lay.right_x - pad
     _text(strip, lay.right_x, lay.rows[0], f"tick {state.tick}   t {state.time:.1f} s", px, TEXT,
@@ -186,7 +196,9 @@ def draw_hud(frame: np.ndarray, state: HudState) -> np.ndarray:
     activity = f" \u00b7 {state.activity}" if state.activity else ""
     _text(strip, lx, lay.rows[1], f"{state.active or 'none'}{activity}", px, colour,
           right_w - (lx - lay.right_x))
-    _text(strip, pad, lay.rows[-1], f"step {state.step or '-'}", px, TEXT, w - 2 * pad)
+    _text(strip, pad, lay.rows[-2], f"step {state.step or '-'}", px, TEXT, w - 2 * pad)
+    if state.why:
+        _text(strip, pad, lay.rows[-1], f"why {state.why}", px, WHY, w - 2 * pad)
     return frame
 
 

@@ -32,13 +32,14 @@ import rerun.blueprint as rrb
 from rerun.components import FillMode, InterpolationMode
 
 from embodied_pet.record.colours import need_colour
+from embodied_pet.record.explain import event_text
 from embodied_pet.record.rerun_scene import Scene, for_body, split_poses
 
 APPLICATION_ID = "embodied_pet"
 FrameSource = Callable[[], np.ndarray | None]
 L = rr.TextLogLevel
 EVENT_LEVELS = {"conflict": L.WARN, "adaptation": L.INFO, "step_failed": L.ERROR,
-                "process_on": L.INFO, "process_off": L.INFO}
+                "step_preempted": L.INFO, "process_on": L.INFO, "process_off": L.INFO}
 SOLID = FillMode.Solid
 
 
@@ -46,22 +47,6 @@ def recording_id(cfg: dict[str, Any]) -> str:
     """``<body>-seed<seed>-<config hash>``: equal for equal runs, so ``rrd compare`` works."""
     digest = hashlib.sha1(json.dumps(cfg, sort_keys=True, default=str).encode()).hexdigest()[:8]
     return f"{cfg['body']}-seed{cfg['seed']}-{digest}"
-
-
-def event_text(e: dict[str, Any]) -> str:
-    """One line for a trace event: the step, and the source, expected and observed values."""
-    k, where = e["kind"], f"step {e.get('step')} ({e.get('path')})"
-    if k == "conflict":
-        return (f"conflict in {where}: {e['source']} expected {e['expected']}, "
-                f"observed {e['observed']}")
-    if k == "adaptation":
-        return f"adaptation in {where}: {e['action']}: {e['detail']}"
-    if k == "step_failed":
-        return f"step failed: {where} after {e['conflicts']} conflicts"
-    if k in ("process_on", "process_off"):
-        why = f" ({e['reason']})" if k == "process_off" else ""
-        return f"process {e['process']} {k[8:]}{why}: {e['need']} = {e['value']}"
-    return f"{k}: {e}"
 
 
 def threshold_levels(episode: Any) -> dict[str, tuple[str, float]]:

@@ -1,5 +1,10 @@
 """Writes H.264 video (libx264, yuv420p) from RGB frames, encoding in a background thread.
 
+Files that play everywhere: the index (``moov``) comes first (``+faststart``, so a browser plays
+while it downloads), the colours are converted with the BT.709 matrix and tagged as BT.709
+(primaries, transfer, matrix, limited range), and a keyframe starts every second of video (a
+fixed GOP with no scene-cut keyframes), so seeking is quick.
+
 The caller renders frames and hands them to :meth:`VideoWriter.write`, which queues them (a
 bounded queue, so memory stays flat when the encoder falls behind); a thread feeds them to an
 ffmpeg process (imageio-ffmpeg), so simulation, rendering and encoding overlap. The file is
@@ -28,6 +33,11 @@ ENCODER_NICE = 10
 """How much lower than the renderer the encoder runs (Linux thread niceness)."""
 MACRO_BLOCK = 16
 """Width and height must be multiples of this (H.264 macroblocks; no silent rescaling)."""
+
+BT709_FILTER = ("scale=out_color_matrix=bt709:out_range=tv,"
+                "setparams=color_primaries=bt709:color_trc=bt709:colorspace=bt709:range=tv")
+"""RGB to limited-range YUV with the BT.709 matrix, tagged so (in ffmpeg 9 a frame's own colour
+properties win over the -color_* output options, so the filter sets them)."""
 
 _STOP = object()
 
@@ -105,7 +115,10 @@ class VideoWriter:
         check_encoder(preset, crf, threads)
         if queue_size < 1:
             raise ValueError(f"queue_size must be >= 1, got {queue_size!r}")
-        params = ["-preset", preset, "-crf", str(crf)]
+        gop = max(1, round(fps))  # a keyframe every second of video
+        params = ["-preset", preset, "-crf", str(crf), "-vf", BT709_FILTER,
+                  "-g", str(gop), "-keyint_min", str(gop), "-sc_threshold", "0",
+                  "-movflags", "+faststart"]
         if threads is not None:
             params += ["-threads", str(threads)]
         self.path = Path(path)

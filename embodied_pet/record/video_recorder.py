@@ -10,7 +10,8 @@ run folder only when the run succeeds.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -18,6 +19,7 @@ import numpy as np
 from embodied_pet.config import CAMERAS
 from embodied_pet.errors import check_one_of
 from embodied_pet.record.colours import activity_colours
+from embodied_pet.record.explain import HOLD_SECONDS, Explainer
 from embodied_pet.record.frames import QUALITIES, GridFrames, MujocoFrames
 from embodied_pet.record.hud import HudState, draw_hud, layout
 from embodied_pet.record.video import VideoWriter, check_encoder, check_size
@@ -26,14 +28,19 @@ PET_CAMERAS = CAMERAS
 """Cameras of the MuJoCo pet's scene (the model is checked again when the recorder starts)."""
 
 VIDEO_NAME = "video.mp4"
+POSTER_NAME = "poster.png"
+"""The video's poster frame (the frame half-way through), beside it."""
 
 
-def hud_state(episode: Any, thresholds: dict[str, list[float]] | None = None) -> HudState:
+def hud_state(episode: Any, thresholds: Mapping[str, Sequence[float]] | None = None,
+              explainer: Explainer | None = None) -> HudState:
     """The HUD's content from the episode's latest table row.
 
     Args:
         episode: a runner Episode with at least one row.
         thresholds: ``episode.thresholds``, when the caller has it at hand.
+        explainer: says why (the latest conflict and adaptation) and which thresholds the needs
+            just crossed.
     """
     columns, row = episode.table.columns, episode.table.rows[-1]
 
@@ -41,11 +48,14 @@ def hud_state(episode: Any, thresholds: dict[str, list[float]] | None = None) ->
         return row[columns.index(name)]
 
     active = episode.agent.arbiter.active_process
+    tick = col("tick")
     return HudState(needs={n: col(n) for n in episode.needs},
                     thresholds=episode.thresholds if thresholds is None else thresholds,
-                    active=active, step=col("step"), tick=col("tick"), time=col("time"),
+                    active=active, step=col("step"), tick=tick, time=col("time"),
                     activity=col("activity"),
-                    active_need=episode.agent.processes[active].need if active else None)
+                    active_need=episode.agent.processes[active].need if active else None,
+                    why=explainer.why(tick) if explainer is not None else "",
+                    crossed=explainer.crossed(tick) if explainer is not None else {})
 
 
 class VideoRecorder:
@@ -82,7 +92,10 @@ class VideoRecorder:
         self.writer: VideoWriter | None = None
         self.source: MujocoFrames | GridFrames | None = None
         self._render: Callable[[Any], np.ndarray] | None = None
-        self._thresholds: dict[str, list[float]] = {}
+        self._thresholds: Mapping[str, Sequence[float]] = {}
+        self._explainer: Explainer | None = None
+        self._poster: Path | None = None
+        self._poster_at = 0
         self._columns: dict[str, int] = {}
         self._ticks = 0
         self._latest: np.ndarray | None = None
@@ -94,6 +107,8 @@ class VideoRecorder:
         columns = episode.table.columns
         self._columns = {name: columns.index(name) for name in ("x", "y", "activity")}
         self._thresholds = episode.thresholds
+        motors = frozenset(s for s, spec in episode.library.primitives.items() if spec.motor)
+        self._explainer = Explainer(episode.trace, motors, HOLD_SECONDS * self.fps * self.every)
         if hasattr(body, "physics"):
             source: MujocoFrames | GridFrames = MujocoFrames(body.physics, self.size, self.camera,
                                                              self.quality)
@@ -115,6 +130,8 @@ class VideoRecorder:
             raise
         self._ticks = 0
         self._latest = None
+        self._poster_at = (-(-episode.config["ticks"] // self.every)) // 2  # a frame index
+        self._poster = Path(folder.file(POSTER_NAME))
 
     def on_tick(self, episode: Any) -> None:
         """Renders, overlays and queues a frame after every ``every``-th tick."""
@@ -124,7 +141,9 @@ class VideoRecorder:
         assert self._render is not None and self.writer is not None, "start() first"
         frame = self._render(episode)
         if self.hud:
-            draw_hud(frame, hud_state(episode, self._thresholds))
+            draw_hud(frame, hud_state(episode, self._thresholds, self._explainer))
+        if self.writer.frames == self._poster_at:
+            _write_png(frame, self._poster)
         self.writer.write(frame)
         self._latest = frame
 
@@ -137,12 +156,14 @@ class VideoRecorder:
             self._close_source()
 
     def abort(self) -> None:
-        """Stops the encoder and deletes the partial video (idempotent)."""
+        """Stops the encoder and deletes the partial video and the poster (idempotent)."""
         try:
             if self.writer is not None:
                 self.writer.abort()
         finally:
             self._close_source()
+            if self._poster is not None:
+                self._poster.unlink(missing_ok=True)
 
     # -- helpers ------------------------------------------------------------------------------
     def latest_frame(self) -> np.ndarray | None:
@@ -162,3 +183,9 @@ class VideoRecorder:
         if self.source is not None:
             self.source.close()
             self.source = None
+
+
+def _write_png(frame: np.ndarray, path: Path) -> None:
+    from PIL import Image
+
+    Image.fromarray(frame).save(path)
