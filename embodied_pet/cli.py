@@ -91,10 +91,32 @@ def parser() -> argparse.ArgumentParser:
                                              "anticipations, primitives) as trees")
     explain.add_argument("--library", help=LIBRARY_HELP)
     _add_debug(explain)
+    _add_compare_options(sub.add_parser(
+        "compare", help="run one step library on both bodies and write a side-by-side video"))
     _add_validate_options(sub.add_parser(
         "validate", help="run a step library on many bodies, rooms and seeds; write metrics, "
                          "parity and a report; exit 1 if a criterion fails"))
     return p
+
+
+def _add_compare_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--seed", type=int, help="random seed (default 0)")
+    p.add_argument("--ticks", type=int, default=600, help="ticks (default 600)")
+    p.add_argument("--out", type=Path, required=True, help="the folder to write")
+    p.add_argument("--library", help=LIBRARY_HELP)
+    p.add_argument("--config", type=Path, help="JSON file with configuration fields")
+    p.add_argument("--layout", help="grid layout: open (default) or wall")
+    p.add_argument("--room", help="MuJoCo room variant (default, blocked, three_docks, small)")
+    p.add_argument("--gl", help="off-screen GL backend: egl or osmesa")
+    p.add_argument("--camera", help="MuJoCo camera: overview (default), chase or follow")
+    p.add_argument("--size", help="size of each panel, WIDTHxHEIGHT (default 640x480)")
+    p.add_argument("--fps", type=float, help="video frame rate (default 30)")
+    p.add_argument("--video-every", type=int, help="a frame every K ticks (default 1)")
+    p.add_argument("--quality", help="MuJoCo render quality: fast (default), balanced, high")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    _add_debug(p)
+    p.set_defaults(body=None, play_off=None, trace=None, no_video=False, no_rerun=True,
+                   rerun_images=False)
 
 
 def _add_validate_options(p: argparse.ArgumentParser) -> None:
@@ -188,6 +210,32 @@ def _explain(args: argparse.Namespace) -> int:
     for process in library.make_processes():
         print(render_tree(process, library.primitives))
         print()
+    return 0
+
+
+def _compare(args: argparse.Namespace) -> int:
+    from embodied_pet.record.compare import compare
+
+    cfg = resolve_config(args)
+    cfg["body"] = "mujoco"
+    _select_gl(cfg)
+    w, h = cfg["record"]["size"]
+    if 2 * w > config_mod.MAX_SIZE[0]:
+        raise ConfigError(f"--size {w}x{h} makes a compare video {2 * w} pixels wide; each "
+                          f"panel may be at most {config_mod.MAX_SIZE[0] // 2} wide (e.g. 640x480)")
+    bar = None
+    if not args.quiet:
+        from tqdm import tqdm
+
+        bar = tqdm(total=cfg["ticks"], unit="tick", desc="grid + mujoco", leave=False,
+                   mininterval=0.2 if sys.stderr.isatty() else 15.0)
+    try:
+        out = compare(cfg, args.out, (w, h), progress=(lambda _n: bar.update(1)) if bar else None)
+    finally:
+        if bar is not None:
+            bar.close()
+    print(f"side-by-side video: {out / 'compare.mp4'} (episodes in {out / 'grid'} and "
+          f"{out / 'mujoco'})")
     return 0
 
 
@@ -300,7 +348,7 @@ def main(argv: list[str] | None = None) -> int:
         argv = ["run", *argv]
     args = parser().parse_args(argv)
     logging.getLogger("absl").setLevel(logging.ERROR)  # dm_control.mjcf's parser warnings
-    commands = {"explain": _explain, "validate": _validate, "run": _run}
+    commands = {"explain": _explain, "validate": _validate, "run": _run, "compare": _compare}
     with _signals_stop_the_run():
         if args.debug:
             return commands[args.command](args)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import itertools
 from array import array
 from collections import Counter
 from collections.abc import Mapping, Sequence
@@ -64,7 +65,7 @@ def envelope(t: Sequence[float], v: Sequence[float],
         return t_arr, v_arr
     edges = np.linspace(0, n, buckets + 1).astype(int)
     keep = [0, n - 1]
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
+    for a, b in itertools.pairwise(edges):
         chunk = v_arr[a:b]
         keep += [a + int(np.argmin(chunk)), a + int(np.argmax(chunk))]
     idx = np.unique(keep)

@@ -55,6 +55,7 @@ class HudState:
     active_need: str | None = None
     why: str = ""
     crossed: Mapping[str, Sequence[float]] = dataclasses.field(default_factory=dict)
+    chain: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -196,10 +197,26 @@ def draw_hud(frame: np.ndarray, state: HudState) -> np.ndarray:
     activity = f" \u00b7 {state.activity}" if state.activity else ""
     _text(strip, lx, lay.rows[1], f"{state.active or 'none'}{activity}", px, colour,
           right_w - (lx - lay.right_x))
-    _text(strip, pad, lay.rows[-2], f"step {state.step or '-'}", px, TEXT, w - 2 * pad)
+    if state.chain:
+        _chain(strip, pad, lay.rows[-2], state, px, w - pad)
+    else:
+        _text(strip, pad, lay.rows[-2], f"step {state.step or '-'}", px, TEXT, w - 2 * pad)
     if state.why:
         _text(strip, pad, lay.rows[-1], f"why {state.why}", px, WHY, w - 2 * pad)
     return frame
+
+
+def _chain(strip: np.ndarray, x: int, y: int, state: HudState, px: int, right: int) -> None:
+    """``step S0 S1 S2 S3 :p3+p5``: the process's steps, the running ones bright."""
+    path, _, moves = state.step.partition(":")
+    running = set(path.split("/")[1:])
+    x += _text(strip, x, y, "step ", px, DIM)
+    for name in state.chain:
+        if x >= right:
+            return
+        x += _text(strip, x, y, f"{name} ", px, TEXT if name in running else DIM)
+    if moves and x < right:
+        _text(strip, x, y, f":{moves}", px, WHY, right - x)
 
 
 def _bright(rgb: tuple[int, int, int]) -> tuple[int, int, int]:

@@ -10,7 +10,7 @@ run folder only when the run succeeds.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -33,7 +33,7 @@ POSTER_NAME = "poster.png"
 
 
 def hud_state(episode: Any, thresholds: Mapping[str, Sequence[float]] | None = None,
-              explainer: Explainer | None = None) -> HudState:
+              explainer: Explainer | None = None, chain: bool = False) -> HudState:
     """The HUD's content from the episode's latest table row.
 
     Args:
@@ -41,6 +41,7 @@ def hud_state(episode: Any, thresholds: Mapping[str, Sequence[float]] | None = N
         thresholds: ``episode.thresholds``, when the caller has it at hand.
         explainer: says why (the latest conflict and adaptation) and which thresholds the needs
             just crossed.
+        chain: show the active process's steps (all of them, the running ones bright).
     """
     columns, row = episode.table.columns, episode.table.rows[-1]
 
@@ -48,14 +49,63 @@ def hud_state(episode: Any, thresholds: Mapping[str, Sequence[float]] | None = N
         return row[columns.index(name)]
 
     active = episode.agent.arbiter.active_process
+    process = episode.agent.processes[active] if active else None
     tick = col("tick")
     return HudState(needs={n: col(n) for n in episode.needs},
                     thresholds=episode.thresholds if thresholds is None else thresholds,
                     active=active, step=col("step"), tick=tick, time=col("time"),
                     activity=col("activity"),
-                    active_need=episode.agent.processes[active].need if active else None,
+                    active_need=process.need if process is not None else None,
                     why=explainer.why(tick) if explainer is not None else "",
-                    crossed=explainer.crossed(tick) if explainer is not None else {})
+                    crossed=explainer.crossed(tick) if explainer is not None else {},
+                    chain=tuple(s.name for s in process.steps()) if chain and process else ())
+
+
+class Panel:
+    """One episode's picture: its body's frame with the HUD over it.
+
+    Args:
+        episode: a runner Episode (its first row must exist before :meth:`frame`).
+        size: (width, height) of the frame.
+        camera, quality: the MuJoCo camera and render preset (the grid body ignores them).
+        hud: draw the overlay.
+        hold_ticks: how many ticks the overlay keeps explaining a conflict.
+        chain: the step row lists the active process's steps (see :class:`HudState`).
+    """
+
+    def __init__(self, episode: Any, size: tuple[int, int], camera: str = "overview",
+                 quality: str = "fast", hud: bool = True, hold_ticks: float = 90.0,
+                 chain: bool = False) -> None:
+        self.episode, self.size, self.hud, self.chain = episode, size, hud, chain
+        body = episode.body
+        columns = episode.table.columns
+        self._xy = tuple(columns.index(n) for n in ("x", "y", "activity"))
+        self._thresholds = episode.thresholds
+        motors = frozenset(s for s, spec in episode.library.primitives.items() if spec.motor)
+        self.explainer = Explainer(episode.trace, motors, hold_ticks)
+        if hasattr(body, "physics"):
+            self.source: MujocoFrames | GridFrames = MujocoFrames(body.physics, size, camera,
+                                                                  quality)
+        else:
+            top = layout(size, tuple(episode.needs)).height if hud else 0
+            self.source = GridFrames(body, size, top=top,
+                                     activity_colours=activity_colours(episode.library))
+
+    def frame(self) -> np.ndarray:
+        """The body now, with the overlay; a new (H, W, 3) uint8 array."""
+        source = self.source
+        if isinstance(source, GridFrames):
+            x, y, a = self._xy
+            frame = source.render([(r[x], r[y], r[a])
+                                   for r in self.episode.table.rows[-source.trail:]])
+        else:
+            frame = source.render()
+        if self.hud:
+            draw_hud(frame, hud_state(self.episode, self._thresholds, self.explainer, self.chain))
+        return frame
+
+    def close(self) -> None:
+        self.source.close()
 
 
 class VideoRecorder:
@@ -90,43 +140,22 @@ class VideoRecorder:
         self.camera, self.fps, self.every, self.quality = camera, fps, every, quality
         self.preset, self.crf, self.threads, self.hud = preset, crf, threads, hud
         self.writer: VideoWriter | None = None
-        self.source: MujocoFrames | GridFrames | None = None
-        self._render: Callable[[Any], np.ndarray] | None = None
-        self._thresholds: Mapping[str, Sequence[float]] = {}
-        self._explainer: Explainer | None = None
+        self.panel: Panel | None = None
         self._poster: Path | None = None
         self._poster_at = 0
-        self._columns: dict[str, int] = {}
         self._ticks = 0
         self._latest: np.ndarray | None = None
 
     # -- the Recorder protocol ----------------------------------------------------------------
     def start(self, episode: Any, folder: Any) -> None:
         """Opens the frame source for the episode's body and the writer at the run folder."""
-        body = episode.body
-        columns = episode.table.columns
-        self._columns = {name: columns.index(name) for name in ("x", "y", "activity")}
-        self._thresholds = episode.thresholds
-        motors = frozenset(s for s, spec in episode.library.primitives.items() if spec.motor)
-        self._explainer = Explainer(episode.trace, motors, HOLD_SECONDS * self.fps * self.every)
-        if hasattr(body, "physics"):
-            source: MujocoFrames | GridFrames = MujocoFrames(body.physics, self.size, self.camera,
-                                                             self.quality)
-            self._render = lambda ep: source.render()
-        else:
-            top = layout(self.size, tuple(episode.needs)).height if self.hud else 0
-            source = GridFrames(body, self.size, top=top,
-                                activity_colours=activity_colours(episode.library))
-            trail = source.trail
-            c = self._columns
-            self._render = lambda ep: source.render(
-                [(r[c["x"]], r[c["y"]], r[c["activity"]]) for r in ep.table.rows[-trail:]])
-        self.source = source
+        self.panel = panel = Panel(episode, self.size, self.camera, self.quality, self.hud,
+                                   HOLD_SECONDS * self.fps * self.every)
         try:
             self.writer = VideoWriter(folder.file(VIDEO_NAME), self.size, self.fps,
                                       preset=self.preset, crf=self.crf, threads=self.threads)
         except BaseException:
-            source.close()
+            panel.close()
             raise
         self._ticks = 0
         self._latest = None
@@ -138,12 +167,10 @@ class VideoRecorder:
         self._ticks += 1
         if (self._ticks - 1) % self.every:
             return
-        assert self._render is not None and self.writer is not None, "start() first"
-        frame = self._render(episode)
-        if self.hud:
-            draw_hud(frame, hud_state(episode, self._thresholds, self._explainer))
+        assert self.panel is not None and self.writer is not None, "start() first"
+        frame = self.panel.frame()
         if self.writer.frames == self._poster_at:
-            _write_png(frame, self._poster)
+            write_png(frame, self._poster)
         self.writer.write(frame)
         self._latest = frame
 
@@ -180,12 +207,12 @@ class VideoRecorder:
         return self.writer.frames if self.writer is not None else 0
 
     def _close_source(self) -> None:
-        if self.source is not None:
-            self.source.close()
-            self.source = None
+        if self.panel is not None:
+            self.panel.close()
+            self.panel = None
 
 
-def _write_png(frame: np.ndarray, path: Path) -> None:
+def write_png(frame: np.ndarray, path: Path) -> None:
     from PIL import Image
 
     Image.fromarray(frame).save(path)
