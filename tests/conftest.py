@@ -19,7 +19,12 @@ class ScriptedBody:
         motor_results: per motor symbol, a list of Results popped at each executed movement
             (the last one repeats); default Result(1).
         on_tick: called at every tick with the movements (sets of motor symbols) initiated.
+
+    Nothing may loop without time passing (DESIGN section 3): a tick with more than
+    ``MAX_READS_PER_TICK`` primitive or need reads fails the test instead of hanging it.
     """
+
+    MAX_READS_PER_TICK = 10_000
 
     SPECS = {
         "s_amp": PrimitiveSpec("s_amp", "Amplitude", "a level"),
@@ -39,17 +44,24 @@ class ScriptedBody:
         self.initiated: list[str] = []
         self.movements: list[tuple[str, ...]] = []
         self.ticks = 0
+        self.reads = 0  # primitive and need reads since the last tick
         self.on_tick: Callable[[ScriptedBody, tuple[str, ...]], None] | None = None
         self.primitives: dict[str, Primitive] = {}
         for s, spec in self.SPECS.items():
             if spec.motor:
-                self.primitives[s] = Primitive(spec, (lambda s=s: self.last_result[s]),
+                self.primitives[s] = Primitive(spec, (lambda s=s: self._read(self.last_result, s)),
                                                (lambda s=s: self.initiated.append(s)))
             else:
-                self.primitives[s] = Primitive(spec, (lambda s=s: self.values[s]))
+                self.primitives[s] = Primitive(spec, (lambda s=s: self._read(self.values, s)))
+
+    def _read(self, table: dict[str, Any], name: str) -> Any:
+        self.reads += 1
+        if self.reads > self.MAX_READS_PER_TICK:
+            raise AssertionError(f"{self.reads} reads without a tick passing: a loop in zero time")
+        return table[name]
 
     def need(self, name: str) -> float:
-        return self.values[name]
+        return self._read(self.values, name)
 
     def tick(self) -> None:
         moved = tuple(self.initiated)
@@ -57,6 +69,7 @@ class ScriptedBody:
         for s in moved:
             script = self.motor_results[s]
             self.last_result[s] = script.pop(0) if len(script) > 1 else script[0]
+        self.reads = 0
         self.movements.append(moved)
         if self.on_tick is not None:
             self.on_tick(self, moved)
