@@ -57,6 +57,7 @@ def test_each_agent_tick_advances_the_body_exactly_once(body):
 
 def test_the_path_that_acted_in_a_tick_is_reported_after_it(body):
     agent = make_agent(body)
+    assert agent.path == "" and agent.tick_count == 0
     agent.tick()
     assert agent.path == ""
     body.values["hunger"] = 0.9

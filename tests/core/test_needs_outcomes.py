@@ -8,12 +8,27 @@ import re
 
 import pytest
 
-from embodied_pet.core.conditions import (ANYTHING, ASSIGNED, Condition, Matches, Tolerance,
-                                          format_value, value_matches)
+from embodied_pet.core.conditions import (
+    ANYTHING,
+    ASSIGNED,
+    Condition,
+    Matches,
+    Tolerance,
+    format_value,
+    value_matches,
+)
 from embodied_pet.core.display import render_tree
 from embodied_pet.core.needs import Need
-from embodied_pet.core.outcomes import (AMPLITUDE_MAX, EVENT_KINDS, OUTCOME_TYPES, Amplitude, Change,
-                                        Result, Vector, change_of)
+from embodied_pet.core.outcomes import (
+    AMPLITUDE_MAX,
+    EVENT_KINDS,
+    OUTCOME_TYPES,
+    Amplitude,
+    Change,
+    Result,
+    Vector,
+    change_of,
+)
 from embodied_pet.core.primitives import PrimitiveSpec
 from embodied_pet.core.process import Process
 from embodied_pet.core.steps import Step
@@ -72,7 +87,7 @@ def test_every_outcome_is_written_to_json_as_its_value():
     assert Amplitude(0.25).to_json() == 0.25
     assert Change(-1).to_json() == -1
     assert Result(1).to_json() == 1
-    assert Vector(1 / 3, -2).to_json() == [0.333333, -2.0]
+    assert Vector(1 / 3, -2 / 3).to_json() == [0.333333, -0.666667]
 
 
 @pytest.mark.parametrize("value", [-1, 0, 1])
@@ -127,9 +142,9 @@ def test_the_angle_to_a_zero_vector_is_pi():
 
 def test_the_angle_between_nearly_parallel_vectors_is_defined():
     """Rounding can put the cosine just past 1; the angle is still 0 (or pi), never an error."""
-    v = Vector(0.1, 0.7)
-    assert v.angle_to(Vector(0.1 * 3, 0.7 * 3)) == pytest.approx(0.0, abs=1e-7)
-    assert v.angle_to(Vector(-0.1 * 3, -0.7 * 3)) == pytest.approx(math.pi, abs=1e-7)
+    v = Vector(0.1, 0.1)  # the cosine to (0.2, 0.2) computes as 1.0000000000000002
+    assert v.angle_to(Vector(0.2, 0.2)) == 0.0
+    assert v.angle_to(Vector(-0.2, -0.2)) == math.pi
 
 
 def test_change_of_reads_a_difference_as_increase_decrease_or_no_change():
@@ -233,6 +248,11 @@ def test_assign_gives_a_copy_with_another_expected_value():
 def test_a_condition_needs_a_source_name(bad):
     with pytest.raises(ValueError, match=rf"a condition's source must be a non-empty name, got {bad!r}"):
         Condition(bad, ANYTHING)
+
+
+def test_any_heading_tolerance_strictly_between_0_and_90_is_accepted():
+    assert Tolerance(heading_deg=0.5).heading_deg == 0.5
+    assert Tolerance(heading_deg=89.5).heading_deg == 89.5
 
 
 @pytest.mark.parametrize("deg", [0.0, 90.0])

@@ -117,7 +117,7 @@ def test_a_path_whose_goals_already_hold_waits_a_tick_per_pass(body):
     trace = Trace()
     executor = Executor(body, trace)
     run = Process("proc", "need", (approach(),)).run(executor)
-    for tick in range(5):
+    for _ in range(5):
         next(run)  # returns: the process yields once per pass
         body.tick()
     assert body.movements == [()] * 5

@@ -240,14 +240,39 @@ def test_an_event_anticipation_always_runs_its_child(body, drive):
     assert body.movements == [("m_a",)]
 
 
-def test_an_anticipation_with_anything_runs_its_child(body, drive):
-    body.values["s_amp"] = FULL
+def test_an_anticipation_with_anything_runs_its_child_towards_the_childs_own_goal(body, drive):
     child = Step("C", goal=Condition("s_amp", FULL), anticipations=(Condition("m_a", OK),))
     parent = Step("P", goal=Condition("need", 0.0), anticipations=(Condition("s_amp", ANYTHING),),
                   children=(child,))
     trace = Trace()
-    drive(Executor(body, trace).run(parent), body, max_ticks=1)
-    assert [e["step"] for e in trace.of_kind("step_entered")] == ["P", "C"]
+    drive(Executor(body, trace).run(parent), body, max_ticks=2)
+    entered = trace.of_kind("step_entered")
+    assert [e["step"] for e in entered] == ["P", "C"]
+    assert entered[1]["goal"] == "s_amp is 0.5"
+    assert body.movements == [("m_a",), ("m_a",)]
+
+
+def test_a_child_skipped_because_its_goal_holds_lets_the_iteration_go_on(body, drive):
+    body.values["s_amp"] = FULL
+    body.on_tick = raise_change_on("m_a")
+    child = Step("C", goal=Condition("s_amp", FULL), anticipations=(Condition("m_b", OK),))
+    parent = Step("P", goal=Condition("s_chg", Change(1)),
+                  anticipations=(Condition("s_amp", FULL), Condition("m_a", OK)), children=(child,))
+    done, ticks = drive(Executor(body, Trace()).run(parent), body)
+    assert done is True and ticks == 1 and body.movements == [("m_a",)]
+
+
+def test_the_executor_counts_every_tick_its_steps_moved_or_waited(body, drive):
+    body.values["need"] = 0.3
+    body.on_tick = lambda b, moved: b.values.update(need=max(0.0, round(b.values["need"] - 0.1, 6)))
+    ex = Executor(body, Trace())
+    mover = Step("M", goal=Condition("s_chg", Change(1)), anticipations=(Condition("m_a", OK),),
+                 max_conflicts=0)
+    body.motor_results["m_a"] = [Result(0)]
+    drive(ex.run(mover), body)
+    waiter = Step("W", goal=Condition("need", 0.0), anticipations=(Condition("s_amp", ANYTHING),))
+    drive(ex.run(waiter), body)
+    assert ex.ticks == body.ticks == 3  # one blocked movement, then two waits for the need
 
 
 def test_a_child_with_a_goal_of_its_own_runs_towards_that_goal(body, drive):

@@ -168,6 +168,17 @@ def test_levels_are_written_as_numbers_with_six_decimals(body, drive):
     assert e["expected"] == 0.25 and e["observed"] == 0.123457
 
 
+def test_a_level_given_as_an_integer_is_written_as_that_number(body, drive):
+    body.values["need"] = 1
+    step = Step("S", goal=Condition("s_chg", Change(1)), anticipations=(Condition("need", 0),),
+                max_conflicts=0)
+    trace = Trace()
+    drive(executor(body, trace).run(step), body)
+    e = one(trace, "conflict")
+    assert e["expected"] == 0 and e["observed"] == 1
+    assert type(e["expected"]) is int and type(e["observed"]) is int
+
+
 # -- adaptations -----------------------------------------------------------------------------
 
 def test_a_plain_retry_says_which_try_comes_next_of_how_many(body, drive):
@@ -213,6 +224,16 @@ def test_threshold_events_carry_the_need_the_level_the_direction_and_the_new_val
                                                                           (0.2, "down", 0.15)}
 
 
+def test_falling_to_a_threshold_is_a_downward_crossing():
+    """Hunger reaching 0 crosses its off level 0 downwards (the value is at, not above, it)."""
+    trace = Trace()
+    a = Arbiter(paper_policies(), trace)
+    a.update({"hunger": 0.1, "play": 0.0})
+    a.update({"hunger": 0.0, "play": 0.0})
+    e = one(trace, "threshold", threshold=0.0)
+    assert e["direction"] == "down" and e["value"] == 0.0
+
+
 def test_no_threshold_event_without_a_crossing():
     trace = Trace()
     a = Arbiter(paper_policies(), trace)
@@ -236,10 +257,10 @@ def test_a_preempted_process_goes_off_before_the_preempting_one_comes_on():
     trace = Trace()
     a = Arbiter(paper_policies(), trace)
     a.update({"hunger": 0.1, "play": 0.9})
-    a.update({"hunger": 0.75, "play": 0.3})
+    a.update({"hunger": 0.75, "play": 0.3123456789})
     off = one(trace, "process_off", process="play")
     on = one(trace, "process_on", process="hunger")
-    assert off["reason"] == "preempted" and off["need"] == "play" and off["value"] == 0.3
+    assert off["reason"] == "preempted" and off["need"] == "play" and off["value"] == 0.312346
     assert trace.events.index(off) < trace.events.index(on)
     assert on["value"] == 0.75
 

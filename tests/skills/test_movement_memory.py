@@ -58,7 +58,7 @@ def test_a_target_within_the_hysteresis_of_the_last_sector_keeps_its_composition
 @pytest.mark.parametrize("signs", SECTORS)
 def test_a_target_beyond_the_hysteresis_gets_a_fresh_composition(signs):
     centre = sector_angle(signs)
-    for off in (-30, 30):
+    for off in (-30, -28, 28, 30):
         target = heading(centre + off)
         assert axis_signs(target, previous=signs) == axis_signs(target) != signs
 
@@ -121,6 +121,20 @@ def test_the_movement_step_has_an_assigned_goal_on_the_agents_heading():
     assert (s3.detour_moves, s3.probe_runs) == (1, 2)
 
 
+def test_one_detour_move_and_one_probe_are_enough():
+    s3 = MovementStep(detour_moves=1, probe_runs=1)
+    assert (s3.detour_moves, s3.probe_runs) == (1, 1)
+
+
+def test_the_tree_explains_the_movement_step_by_its_signs_rule():
+    from embodied_pet.core.display import render_tree
+    from embodied_pet.skills import pet
+    tree = render_tree(pet.processes()[0], pet.PRIMITIVES)
+    line = next(line for line in tree.splitlines() if "S3  goal" in line)
+    assert line.endswith("S3  goal p8 is ASSIGNED  (movement step: p3/p4 for the target's x sign, "
+                         "p5/p6 for its y sign)")
+
+
 @pytest.mark.parametrize("kwargs", [{"detour_moves": 0}, {"probe_runs": 0}])
 def test_detours_need_at_least_one_move_and_one_probe(kwargs):
     with pytest.raises(ValueError, match=r"S3: detour_moves \(\d\) and probe_runs \(\d\) must be >= 1"):
@@ -132,6 +146,8 @@ def test_the_movement_step_needs_a_vector_goal():
         MovementStep().compose(Condition("p8", 0.5), {})
     with pytest.raises(TypeError, match=r"S9: goal must be a Vector"):
         MovementStep("S9").begin(Condition("p8", ASSIGNED), {})
+    with pytest.raises(TypeError, match=r"S9: goal must be a Vector"):
+        MovementStep("S9").adapt(Condition("p8", 1.0), Condition("p3", Result(1)), {})
 
 
 # -- the detour, through the executor ---------------------------------------------------------
@@ -287,3 +303,109 @@ def test_a_clean_run_and_a_blocked_run_are_told_apart_by_the_next_run():
     assert memory["clean"] is False
     run(s3, memory, Vector(1, 0))
     assert memory["clean"] is True
+
+
+def test_the_probe_round_a_blocked_x_axis_leans_to_the_side():
+    s3, memory = MovementStep(detour_moves=1), {}
+    east = Vector(1, 0.05)
+    run(s3, memory, east, blocked="p3")  # leans north: go round by p5
+    goals = [run(s3, memory, east)[0] for _ in range(3)]
+    assert goals == [Vector(0.0, 1.0), Vector(0.0, 1.0), Vector(1.0, 0.8)]
+
+
+def test_only_clean_runs_on_the_probe_heading_count_towards_ending_the_detour():
+    s3, memory = MovementStep(detour_moves=1, probe_runs=2), {}
+    south = Vector(0.05, -1)
+    run(s3, memory, south, blocked="p6")
+    while run(s3, memory, south)[0].y == 0:  # the side leg, up to the first probe run
+        pass
+    aside = Vector(1, 0.2)  # a run that does not push into p6 uses its own target
+    assert run(s3, memory, aside)[0] == aside
+    probe = Vector(0.8, -1.0)
+    assert run(s3, memory, south)[0] == probe  # the run aside did not count as a probe
+    assert run(s3, memory, south)[0] == probe
+    assert run(s3, memory, south)[0] == south
+
+
+def test_a_probe_blocked_on_its_side_component_resumes_the_detour_on_the_same_side():
+    s3, memory = MovementStep(detour_moves=1), {}
+    south = Vector(0.05, -1)
+    run(s3, memory, south, blocked="p6")
+    while True:
+        goal, _ = run(s3, memory, south)
+        if goal.y < 0:
+            break
+    detail = s3.adapt(Condition("p8", goal), Condition("p3", Result(1)), memory)
+    assert detail == "p6 still blocked: keep going round by p3 for 2 moves"
+    assert memory["detour"]["side"] == "p3"
+
+
+def test_the_wall_followed_from_a_blocked_diagonal_is_gone_round_by_the_other_side_when_blocked():
+    s3, memory = MovementStep(), {}
+    diagonal = Vector(0.6, -0.8)
+    run(s3, memory, diagonal, blocked="p6")
+    run(s3, memory, diagonal, blocked="p3")  # follow p3's wall by p5
+    _, detail = run(s3, memory, diagonal, blocked="p5")
+    assert detail == "p5 blocked too: go round the other side, p6 instead of p3"
+
+
+def test_the_other_side_is_kept_for_the_blocked_axis_for_the_activation():
+    s3, memory = MovementStep(), {}
+    south = Vector(0.05, -1)  # leans east
+    run(s3, memory, south, blocked="p6")
+    run(s3, memory, south, blocked="p3")  # east blocked too: west
+    run(s3, memory, Vector(0, 1))  # the target turns away: the detour ends
+    assert memory["detour"] is None
+    _, detail = run(s3, memory, south, blocked="p6")
+    assert detail == "p6 blocked: recompose S3 as p4 instead of p6"
+
+
+def test_the_side_a_followed_wall_was_gone_round_by_is_kept_for_that_axis():
+    s3, memory = MovementStep(), {}
+    run(s3, memory, Vector(0.6, -0.8), blocked="p6")
+    run(s3, memory, Vector(0.6, -0.8), blocked="p3")  # follow p3's wall by p5
+    run(s3, memory, Vector(-1, 0))  # the target turns away from p3: the detour ends
+    assert memory["detour"] is None
+    _, detail = run(s3, memory, Vector(1, -0.1), blocked="p3")  # leans south, but p5 is kept
+    assert detail == "p3 blocked: recompose S3 as p5 instead of p3"
+
+
+def test_a_blocked_probe_on_the_other_side_starts_its_legs_again_from_detour_moves():
+    s3, memory = MovementStep(detour_moves=1), {}
+    south = Vector(0.05, -1)
+    run(s3, memory, south, blocked="p6")
+    run(s3, memory, south, blocked="p6")  # the leg grows to 2
+    run(s3, memory, south, blocked="p3")  # east blocked: west, growth starts afresh
+    while True:
+        goal, _ = run(s3, memory, south)
+        if goal.y < 0:
+            break
+    detail = s3.adapt(Condition("p8", goal), Condition("p6", Result(1)), memory)
+    assert detail == "p6 still blocked: keep going round by p4 for 2 moves"
+
+
+def test_backing_away_lasts_detour_moves_however_long_the_last_leg_was():
+    s3, memory = MovementStep(detour_moves=2), {}
+    south = Vector(0.05, -1)
+    run(s3, memory, south, blocked="p6")
+    for _ in range(2):
+        run(s3, memory, south)  # east: the turning run and a move
+    goal = s3.begin(Condition("p8", south), memory)
+    s3.adapt(goal, Condition("p3", Result(1)), memory)  # east blocked: a long leg west
+    assert memory["detour"]["leg"] > 2
+    run(s3, memory, south, blocked="p4")  # west blocked at once: back away
+    goals = [run(s3, memory, south)[0] for _ in range(4)]
+    assert goals == [Vector(0.0, 1.0)] * 3 + [south]  # the turning run and two moves back
+
+
+@pytest.mark.xfail(strict=True, reason="a side remembered for the second axis overrides 'away from "
+                   "the first' (reported to the owners of skills/movement.py)")
+def test_a_followed_wall_is_always_gone_round_away_from_the_first_blocked_axis():
+    """Module docstring: a diagonal whose other component is blocked too follows the second
+    blocked axis's wall, away from the first; here p3 was blocked once before, leaning south."""
+    s3, memory = MovementStep(), {}
+    run(s3, memory, Vector(1, -0.1), blocked="p3")  # remembers p6 as p3's side
+    run(s3, memory, Vector(-1, 0))  # the detour ends
+    run(s3, memory, Vector(0.6, -0.8), blocked="p6")
+    _, detail = run(s3, memory, Vector(0.6, -0.8), blocked="p3")
+    assert detail == "p3 blocked too: follow p3's obstacle by p5, away from p6"

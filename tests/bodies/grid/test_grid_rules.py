@@ -75,6 +75,13 @@ def test_p7_points_to_the_neighbour_with_the_strongest_food_smell():
     assert read(body, "p7") == Vector(0, -1)
 
 
+def test_p7_can_point_into_the_edge_column():
+    body = GridBody(room(food=((0, 7),), agent_start=(1, 8)))
+    assert read(body, "p7") == Vector(-1, -1)
+    assert body.world.smell(body.world.food_distance, (0, 8)) == 0.5
+    assert body.world.food_distance[0, 12] == 5
+
+
 def test_p7_is_reread_after_the_agent_moves():
     body = GridBody(room(agent_start=(12, 3)))
     assert read(body, "p7") == Vector(-1, -1)
@@ -301,6 +308,26 @@ def test_the_toy_hops_only_to_free_cells():
 
 # -- the body's bookkeeping ---------------------------------------------------------------------
 
+def test_a_new_body_has_the_papers_two_needs_and_is_idle():
+    body = GridBody(room())
+    assert {name: need.name for name, need in body.needs.items()} == {"hunger": "hunger",
+                                                                      "play": "play"}
+    assert body.activity == "idle" and body.tick_count == 0
+
+
+def test_a_body_without_a_seed_is_seeded_with_0():
+    def hop(**seed):
+        body = GridBody(room(toy_start=(10, 8)), **seed)
+        toys = []
+        for _ in range(8):
+            body.cell = body.toy
+            body.tick()
+            toys.append(body.toy)
+        return toys
+
+    assert hop() == hop(seed=0) != hop(seed=1)
+
+
 def test_activity_is_moving_or_idle_away_from_food_and_toy():
     body = GridBody(room())
     body.tick()
@@ -321,6 +348,10 @@ def test_pose_is_the_cell_and_the_heading():
     body = GridBody(room())
     move(body, "p4", "p6")
     assert body.pose() == (9.0, 6.0, -1.0, -1.0)
+    move(body, "p3")
+    assert body.pose() == (10.0, 6.0, 1.0, 0.0)
+    move(body, "p6")
+    assert body.pose() == (10.0, 5.0, 0.0, -1.0)
     assert all(type(v) is float for v in body.pose())
 
 
@@ -455,7 +486,7 @@ def test_smell_decay_must_be_strictly_between_0_and_1(decay):
 
 
 def test_a_room_needs_food():
-    with pytest.raises(ValueError, match="grid layout needs at least one food cell"):
+    with pytest.raises(ValueError, match="^grid layout needs at least one food cell$"):
         room(food=())
 
 
