@@ -53,8 +53,12 @@ def meta(path: str) -> dict:
 
 
 def generate() -> None:
-    from mutmut.__main__ import (copy_also_copy_files, copy_src_dir, create_mutants,
-                                 setup_source_paths)
+    from mutmut.__main__ import (
+        copy_also_copy_files,
+        copy_src_dir,
+        create_mutants,
+        setup_source_paths,
+    )
     from mutmut.configuration import config, get_mutants_dir
     from mutmut.mutation.trampoline import set_mutant_under_test
 
@@ -110,7 +114,8 @@ def confirm(names: list[str], timeout: int) -> None:
         env = {**os.environ, "MUTANT_UNDER_TEST": name, "PYTHONDONTWRITEBYTECODE": "1"}
         cmd = ["timeout", str(timeout), sys.executable, "-m", "pytest", "-x", "-q",
                "-p", "no:cacheprovider", *subset()]
-        rc = subprocess.run(cmd, cwd=MUTANTS, env=env, capture_output=True, text=True).returncode
+        rc = subprocess.run(cmd, cwd=MUTANTS, env=env, capture_output=True, text=True,
+                            check=False).returncode
         verdict = "survived" if rc == 0 else "timeout" if rc == 124 else "killed"
         confirmed[name] = {"mutmut": status_of(name, metas), "subset": verdict, "rc": rc}
         print(f"  [{i}/{len(todo)}] {verdict:8} {name}", flush=True)

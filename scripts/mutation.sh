@@ -14,7 +14,8 @@
 #
 # Usage: scripts/mutation.sh            (SEED=12 SAMPLE=150 PER_FILE=8 JOBS=1 by default)
 #        SEED=3 SAMPLE=400 JOBS=2 scripts/mutation.sh
-#        SAMPLE=0 scripts/mutation.sh   (every mutant: about 30 minutes here)
+#        SAMPLE=0 scripts/mutation.sh   (every mutant: about 20 minutes here)
+#        NAMES=old-report.txt scripts/mutation.sh   (only the mutants named in a file)
 # Needs mutmut 3.10: pip install -e ".[mutation]"
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -35,9 +36,14 @@ start=$(date +%s)
 rm -rf mutants
 echo "== generating mutants"
 python scripts/mutation.py generate | tail -1
-python scripts/mutation.py sample --seed "$SEED" --size "$SAMPLE" --per-file "$PER_FILE" \
-  > mutants/sample.txt
-echo "== sample: $(wc -l < mutants/sample.txt) mutants (seed $SEED)"
+if [ -n "${NAMES:-}" ]; then  # re-check a list of mutant names (e.g. an earlier run's survivors)
+  grep -o 'embodied_pet\.[^ ]*__mutmut_[0-9]*' "$NAMES" > mutants/sample.txt
+  echo "== checking the $(wc -l < mutants/sample.txt) mutants named in $NAMES"
+else
+  python scripts/mutation.py sample --seed "$SEED" --size "$SAMPLE" --per-file "$PER_FILE" \
+    > mutants/sample.txt
+  echo "== sample: $(wc -l < mutants/sample.txt) mutants (seed $SEED)"
+fi
 
 echo "== mutmut run"
 # mutmut exits non-zero only when the clean or forced-fail run fails: then stop
