@@ -79,3 +79,12 @@ def test_a_body_without_a_need_gets_an_error_naming_it():
     with pytest.raises(LibraryError, match=r"needs the need 'fun', which the grid body does not "
                                            r"provide; it provides \['hunger', 'play'\]"):
         library().check({"s": FakePrimitive(SMELL)}, ("hunger", "play"), "grid")
+
+
+def test_a_body_whose_motor_primitive_is_a_sensor_is_rejected():
+    move = PrimitiveSpec("m", "Result", "move", motor=True)
+    lib = library(primitives={"s": SMELL, "m": move})
+    sensor = PrimitiveSpec("m", "Result", "a bump")
+    with pytest.raises(LibraryError, match=r"needs primitive m as a motor with a Result outcome; "
+                                           r"the grid body's m is a sensor with a Result outcome"):
+        lib.check({"s": FakePrimitive(SMELL), "m": FakePrimitive(sensor)}, ("fun",), "grid")

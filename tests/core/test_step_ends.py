@@ -103,6 +103,7 @@ def test_a_completed_path_is_done_once_then_maintained(body):
         agent.tick()
     (path_done,) = [e for e in trace.events if e["kind"] == "path_done"]
     assert path_done["process"] == "fun" and path_done["steps"] == ["W"]
+    assert path_done["ticks"] == 1  # activated at tick 0, completed after one tick
     entries = [e for e in trace.events if e["kind"] == "step_entered"]
     assert [bool(e.get("maintain")) for e in entries][:3] == [False, True, True]
     done = [e for e in trace.events if e["kind"] == "step_done"]
