@@ -190,7 +190,7 @@ class MovementStep(Step):
         blocked, side = det["blocked"], det["side"]
         det["streak"] = 0
         if det["diagonal"]:  # both axes of the diagonal: follow the second wall, away from the first
-            away = sides.get(side) or _opposite(blocked)
+            away = _opposite(blocked)  # never back towards the first wall, whatever was learnt
             sides[side] = away
             memory["detour"] = _detour(side, away, self.detour_moves)
             return f"{side} blocked too: follow {side}'s obstacle by {away}, away from {blocked}"

@@ -398,8 +398,6 @@ def test_backing_away_lasts_detour_moves_however_long_the_last_leg_was():
     assert goals == [Vector(0.0, 1.0)] * 3 + [south]  # the turning run and two moves back
 
 
-@pytest.mark.xfail(strict=True, reason="a side remembered for the second axis overrides 'away from "
-                   "the first' (reported to the owners of skills/movement.py)")
 def test_a_followed_wall_is_always_gone_round_away_from_the_first_blocked_axis():
     """Module docstring: a diagonal whose other component is blocked too follows the second
     blocked axis's wall, away from the first; here p3 was blocked once before, leaning south."""
