@@ -137,7 +137,7 @@ class MovementStep(Step):
             return self._side_blocked(memory, sides)
         if det is not None and (probing or blocked == det["blocked"]):
             det["grow"] = min(det["grow"] + 1, _MAX_LEG)
-            det.update(probe=0, streak=0, leg=det["grow"])
+            det.update(probe=0, leg=det["grow"])
             return (f"{det['blocked']} still blocked: keep going round by {det['side']} "
                     f"for {det['leg']} moves")
         target = _vector(self.name, goal)
@@ -153,6 +153,8 @@ class MovementStep(Step):
         return f"{blocked} blocked: recompose {self.name} as {side} instead of {blocked}"
 
     # -- the detour policy -------------------------------------------------------------------
+    # The streak (clean runs on the side) is recomputed by every run that follows a conflict,
+    # and ``travelled`` is read only at the first flip: neither needs resetting elsewhere.
     def _choose(self, target: Vector, det: dict[str, Any] | None, used_before: object,
                 clean: bool, memory: MutableMapping[str, Any]) -> Vector:
         if det is None:
@@ -181,14 +183,13 @@ class MovementStep(Step):
             if det["retreat"]:
                 memory["detour"] = None
                 return target
-            det.update(probe=self.probe_runs, streak=0)
+            det["probe"] = self.probe_runs
             return _probe(det)
         return side
 
     def _side_blocked(self, memory: MutableMapping[str, Any], sides: dict[str, str]) -> str:
         det = memory["detour"]
         blocked, side = det["blocked"], det["side"]
-        det["streak"] = 0
         if det["diagonal"]:  # both axes of the diagonal: follow the second wall, away from the first
             away = _opposite(blocked)  # never back towards the first wall, whatever was learnt
             sides[side] = away
@@ -199,11 +200,11 @@ class MovementStep(Step):
             sides[blocked] = other
             # back past where the first side was tried before probing again
             det.update(side=other, flipped=True, leg=det["travelled"] + self.detour_moves,
-                       grow=self.detour_moves, travelled=0)
+                       grow=self.detour_moves)
             return f"{side} blocked too: go round the other side, {other} instead of {blocked}"
         if not det["retreat"]:
             back = _opposite(blocked)
-            det.update(side=back, retreat=True, leg=self.detour_moves, travelled=0)
+            det.update(side=back, retreat=True, leg=self.detour_moves)
             return (f"both sides of {blocked} blocked: back away by {back} "
                     f"for {self.detour_moves} moves")
         memory["detour"] = None

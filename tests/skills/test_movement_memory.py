@@ -256,7 +256,6 @@ def test_the_other_side_gets_a_first_leg_long_enough_to_pass_where_the_first_was
     detail = s3.adapt(goal, Condition("p3", Result(1)), memory)
     assert detail == "p3 blocked too: go round the other side, p4 instead of p6"
     assert memory["detour"]["leg"] == travelled + 1
-    assert memory["detour"]["travelled"] == 0
     goals = [run(s3, memory, south)[0] for _ in range(travelled + 3)]
     assert goals[:travelled + 2] == [Vector(-1.0, 0.0)] * (travelled + 2)
     assert goals[-1] == Vector(-0.8, -1.0)  # the probe on the other side
