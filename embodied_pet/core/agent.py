@@ -5,9 +5,9 @@ from __future__ import annotations
 from collections.abc import Generator, Sequence
 
 from embodied_pet.core.arbiter import Arbiter
-from embodied_pet.core.conditions import Tolerance, value_matches
+from embodied_pet.core.conditions import Tolerance
 from embodied_pet.core.executor import Executor
-from embodied_pet.core.needs import DerivedNeed, Need
+from embodied_pet.core.needs import DerivedNeed, DerivedNeeds
 from embodied_pet.core.primitives import Body
 from embodied_pet.core.process import Process
 from embodied_pet.core.trace import Event, Trace
@@ -40,10 +40,8 @@ class Agent:
         self.processes = by_name
         self.arbiter = arbiter
         self.trace = trace
-        self.derived = tuple(derived)
-        self._derived = {d.name: Need(d.name, d.initial) for d in self.derived}
-        self._serving: DerivedNeed | None = None  # the derived need served in the last tick
         self.executor = Executor(body, trace, tolerance, need=self.need)
+        self.derived = DerivedNeeds(derived, self.executor.tolerance)
         self.need_names = tuple(dict.fromkeys(pol.need for pol in arbiter.policies))
         for pol in arbiter.policies:
             for need in pol.requires_below:
@@ -61,7 +59,7 @@ class Agent:
 
     def need(self, name: str) -> float:
         """The current value of a need: a derived one, else the body's."""
-        derived = self._derived.get(name)
+        derived = self.derived.levels.get(name)
         return derived.value if derived is not None else self.body.need(name)
 
     def needs(self) -> dict[str, float]:
@@ -72,10 +70,7 @@ class Agent:
     def activity(self) -> str:
         """The body's activity, or the activity of the derived need served in the last tick when
         the body reports no consummatory activity (it is only ``moving`` or ``idle``)."""
-        activity = getattr(self.body, "activity", "")
-        if self._serving is not None and activity in ("moving", "idle", ""):
-            return self._serving.activity or activity
-        return activity
+        return self.derived.activity(getattr(self.body, "activity", ""))
 
     def tick(self) -> None:
         """One agent tick; afterwards :attr:`path` is the step path that acted in it."""
@@ -93,21 +88,13 @@ class Agent:
             next(self._run)
         self.path = self.executor.path()
         self.body.tick()
-        if self.derived:
-            self._update_derived()
+        if self.derived.levels:
+            self.derived.update(self._read)
         self.tick_count += 1
 
-    def _update_derived(self) -> None:
-        self._serving = None
-        tolerance, primitives = self.executor.tolerance, self.body.primitives
-        for d in self.derived:
-            source = d.while_.source
-            primitive = primitives.get(source)
-            value = primitive.read() if primitive is not None else self.need(source)
-            served = value_matches(d.while_.expected, value, tolerance)
-            self._derived[d.name].change(d.per_tick_while if served else d.per_tick)
-            if served and self._serving is None:
-                self._serving = d
+    def _read(self, source: str) -> object:
+        primitive = self.body.primitives.get(source)
+        return primitive.read() if primitive is not None else self.need(source)
 
     def close(self) -> None:
         """End the episode: the running process stops (its running steps end as

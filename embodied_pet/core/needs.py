@@ -8,9 +8,10 @@ process without a body that knows of it.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from embodied_pet.core.conditions import Condition
+from embodied_pet.core.conditions import Condition, Tolerance, value_matches
 
 
 class Need:
@@ -71,3 +72,38 @@ class DerivedNeed:
                 raise ValueError(f"need {self.name}: {field_name} must be in [-1, 1], got {v!r}")
         if not 0.0 <= self.initial <= 1.0:
             raise ValueError(f"need {self.name}: initial must be in [0, 1], got {self.initial!r}")
+
+
+class DerivedNeeds:
+    """The levels of a library's derived needs over one episode, updated once after every tick.
+
+    The agent keeps one; so does an environment that advances a body for an outside policy
+    (``embodied_pet.envs``), so a derived need changes by one rule wherever the body ticks.
+
+    Args:
+        derived: the library's derived needs.
+        tolerance: how a need's ``while_`` condition matches an outcome.
+    """
+
+    def __init__(self, derived: Sequence[DerivedNeed], tolerance: Tolerance) -> None:
+        self.derived = tuple(derived)
+        self.tolerance = tolerance
+        self.levels = {d.name: Need(d.name, d.initial) for d in self.derived}
+        self.serving: DerivedNeed | None = None  # the derived need served in the last tick
+
+    def update(self, read: Callable[[str], object]) -> None:
+        """After a tick: each need changes by ``per_tick_while`` where its condition holds on
+        ``read(source)`` (a primitive's outcome or a need's level), else by ``per_tick``."""
+        self.serving = None
+        for d in self.derived:
+            served = value_matches(d.while_.expected, read(d.while_.source), self.tolerance)
+            self.levels[d.name].change(d.per_tick_while if served else d.per_tick)
+            if served and self.serving is None:
+                self.serving = d
+
+    def activity(self, body_activity: str) -> str:
+        """The body's activity, or the activity of the derived need served in the last tick
+        when the body reports no consummatory activity (it is only ``moving`` or ``idle``)."""
+        if self.serving is not None and body_activity in ("moving", "idle", ""):
+            return self.serving.activity or body_activity
+        return body_activity
