@@ -138,6 +138,11 @@ def _requested(requested: str | None) -> str | None:
     return name
 
 
+SERVED_BY = {"linux": ("egl",)}
+"""PyOpenGL platforms that serve another backend's contexts: PyOpenGL 4's ``linux`` platform
+finds GLX or EGL at run time, so an EGL context works under it (OSMesa does not)."""
+
+
 def _opengl_platform() -> str | None:
     """The platform PyOpenGL fixed in this process (``egl``, ``osmesa``, ``glx``), or None."""
     platform = sys.modules.get("OpenGL.platform")
@@ -162,7 +167,8 @@ def _check_not_imported(backend: str | None) -> None:
             f"mujoco is already imported with the {loaded!r} GL backend, so {want} cannot take "
             f"effect; {fix}")
     platform = _opengl_platform()
-    if platform is not None and backend is not None and platform != backend:
+    if platform is not None and backend is not None and platform != backend \
+            and backend not in SERVED_BY.get(platform, ()):
         raise GLBackendError(
             f"PyOpenGL is already imported with the {platform!r} platform, so {want} cannot take "
             f"effect; {fix}")

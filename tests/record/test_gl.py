@@ -152,3 +152,15 @@ def test_the_renderer_string_is_logged_once(isolated: pytest.MonkeyPatch,
         info = gl.select()
     assert info.backend == "egl"
     assert [r.getMessage() for r in caplog.records] == ["GL backend egl: llvmpipe (test) (Mesa)"]
+
+
+def test_pyopengl_4s_linux_platform_serves_egl_but_not_osmesa(isolated: pytest.MonkeyPatch) -> None:
+    """PyOpenGL 4 imports one ``linux`` platform that finds GLX or EGL at run time."""
+    isolated.setattr(gl, "imported_backend", lambda: "egl")
+    isolated.setattr(gl, "_opengl_platform", lambda: "linux")
+    assert gl.select(probe=False).backend == "egl"
+    with pytest.raises(gl.GLBackendError, match="mujoco is already imported"):
+        gl.select("osmesa", probe=False)
+    isolated.setattr(gl, "imported_backend", lambda: None)
+    with pytest.raises(gl.GLBackendError, match="PyOpenGL is already imported with the 'linux'"):
+        gl.select("osmesa", probe=False)
