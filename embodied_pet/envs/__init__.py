@@ -1,0 +1,25 @@
+"""The pet as a dm_env and a Gymnasium environment, and the structural agent as a policy.
+
+Importing this package registers the Gymnasium id ``embodied_pet/Pet-v0``::
+
+    import gymnasium, embodied_pet.envs
+    env = gymnasium.make("embodied_pet/Pet-v0", body="grid")
+
+The dm_env side is :func:`embodied_pet.suite.load`. Both step one :class:`PetTask`; the
+structural agent drives either through :class:`StructuralPolicy`.
+"""
+
+from gymnasium.envs.registration import register, registry
+
+from embodied_pet.envs.episode import EpisodeRecorder
+from embodied_pet.envs.interface import ACTION_NAMES, MOVEMENTS, ActionError
+from embodied_pet.envs.policy import StructuralPolicy
+from embodied_pet.envs.task import TASKS, EpisodeEnded, PetTask
+
+ENV_ID = "embodied_pet/Pet-v0"
+
+if ENV_ID not in registry:
+    register(id=ENV_ID, entry_point="embodied_pet.envs.gym:PetEnv")
+
+__all__ = ["ACTION_NAMES", "ENV_ID", "MOVEMENTS", "TASKS", "ActionError", "EpisodeEnded",
+           "EpisodeRecorder", "PetTask", "StructuralPolicy"]

@@ -1,0 +1,46 @@
+"""The episode table of an env episode, row for row what ``embodied-pet run`` writes to episode.csv.
+
+The task knows the body's columns (time, needs, pose, activity, the body's extras); the policy
+that chose the actions knows the agent's (which process the arbiter chose, the step path). A
+:class:`StructuralPolicy <embodied_pet.envs.policy.StructuralPolicy>` has both; any other
+policy leaves every process inactive and the step path empty.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from embodied_pet.envs.task import PetTask
+from embodied_pet.record.episode import EpisodeTable, columns
+
+
+class EpisodeRecorder:
+    """Builds one episode's table: call :meth:`record` after every env step.
+
+    Args:
+        task: the environment's task (``env.unwrapped.task``, ``environment.task``), reset.
+        policy: the policy that acts; its ``active_process`` and ``path`` are read if it has
+            them.
+    """
+
+    def __init__(self, task: PetTask, policy: Any = None) -> None:
+        if task.body is None:
+            raise RuntimeError("EpisodeRecorder: reset the environment first")
+        lib = task.library
+        self.task, self.policy = task, policy
+        self.needs = lib.needs
+        self.processes = tuple(p.name for p in lib.processes)
+        self.table = EpisodeTable(columns(self.needs, self.processes, task.body.extra_columns))
+
+    def record(self) -> None:
+        """Append the row of the tick that just passed (runner.step's row)."""
+        task, body = self.task, self.task.body
+        active = getattr(self.policy, "active_process", None)
+        x, y, hx, hy = body.pose()
+        self.table.append((task.tick - 1, body.time, *(task.need(n) for n in self.needs),
+                           *(active == p for p in self.processes), x, y, hx, hy,
+                           task.activity, getattr(self.policy, "path", ""), *body.extras()))
+
+    def to_csv(self) -> str:
+        """The table as episode.csv holds it."""
+        return self.table.to_csv()

@@ -1,0 +1,308 @@
+"""The forage task on one body: the one place the dm_env and the Gymnasium interfaces step.
+
+A :class:`PetTask` builds the body from a validated run configuration (the runner's: rooms,
+seeds, rates and ``--config``-style overrides mean the same here), and for each env step it
+initiates the action's motor primitives, advances the body one tick, updates the step
+library's derived needs and reads the observation (:mod:`embodied_pet.envs.interface`).
+
+- **Reward** (homeostatic, after Keramati & Gutkin's homeostatic RL): the reduction of the
+  *drive* over the tick, ``drive(before) - drive(after)``, where the drive is the Euclidean norm
+  of the need levels above their rest level, 0 (the goal level of every need in the paper's
+  steps: hunger is 0, play is 0). Undiscounted, an episode's return telescopes to
+  ``drive(first) - drive(last)``; a discounted return rewards keeping the drive low early.
+- **Termination**: the battery is empty (``hunger`` reaches 1; on the MuJoCo pet hunger is
+  1 - state of charge) or the pet tips over (the chassis' up axis more than 60 degrees from
+  vertical: ``physics.upright() < 0.5``).
+- **Truncation**: after the configuration's ``ticks`` (default 2000).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from embodied_pet import config as config_mod
+from embodied_pet import gl
+from embodied_pet.bodies.factory import make_body
+from embodied_pet.config import BODIES, CAMERAS
+from embodied_pet.core.conditions import Tolerance
+from embodied_pet.core.needs import DerivedNeeds
+from embodied_pet.envs.interface import PRIMITIVES_OF, Field, check_action, encode, fields
+from embodied_pet.errors import ConfigError, check_one_of
+from embodied_pet.record.frames import QUALITIES
+from embodied_pet.skills.pet import PRIMITIVES
+from embodied_pet.validate.jobs import DEFAULT_ROOM, job_config, resolve_room, rooms_of
+
+TASKS = ("forage",)
+"""The tasks: ``forage``, the paper's pet keeping its needs low (eat at the docks, play)."""
+
+REST_LEVEL = 0.0
+"""Every need's rest level: the drive counts how far the needs are above it."""
+
+TIPPED = 0.5
+"""The pet has tipped over when ``physics.upright()`` (cos of its tilt) falls below this."""
+
+SEED_BOUND = 2**31 - 1
+"""Episode seeds drawn from an env's random generator lie in [0, SEED_BOUND)."""
+
+TRAIL = 40  # recent positions a grid frame draws
+
+
+class EpisodeEnded(RuntimeError):
+    """``step()`` after the episode terminated or was truncated, without ``reset()``."""
+
+
+def task_config(config: Mapping[str, Any] | str | Path | None = None, *, body: str | None = None,
+                room: str | None = None, seed: int | None = None, ticks: int | None = None,
+                library: str | None = None) -> dict[str, Any]:
+    """A validated run configuration for an env: the library's defaults, then ``config`` (the
+    fields of a ``--config`` file, as a mapping or the file's path), then the keywords; video
+    and recording off.
+
+    Args:
+        body: ``mujoco`` or ``grid``.
+        room: a room of the body (MuJoCo: default, blocked, three_docks, small; grid: open,
+            wall), or ``default`` for the body's default room.
+        seed: the first episode's seed.
+        ticks: the tick limit (truncation).
+        library: a step library, ``module:attr`` or ``path/to/file.py:attr``.
+
+    Raises:
+        ConfigError: an unknown body, room or field, or a value out of range; the message
+            names the value and the allowed ones.
+    """
+    if isinstance(config, (str, Path)):
+        cfg = config_mod.load(config, library)
+    else:
+        data = dict(config or {})
+        name = library or data.get("library") or config_mod.DEFAULT_LIBRARY
+        lib = config_mod.load_library(name) if isinstance(name, str) else None
+        cfg = config_mod.merge(config_mod.defaults(lib), {**data, "library": name})
+    body = cfg["body"] if body is None else body
+    check_one_of("body", body, BODIES)
+    if room is None:
+        name = cfg["grid"]["layout"] if body == "grid" else cfg["mujoco"]["room"]
+    else:
+        check_one_of(f"room (of the {body} body)", room, (DEFAULT_ROOM, *rooms_of(body)))
+        name = resolve_room(body, room)
+        assert name is not None
+    cfg = job_config(cfg, body, name, cfg["seed"] if seed is None else seed,
+                     cfg["ticks"] if ticks is None else ticks)
+    return config_mod.validate(cfg)
+
+
+def drive(levels: Mapping[str, float] | list[float]) -> float:
+    """The Euclidean norm of the need levels above :data:`REST_LEVEL`."""
+    values = levels.values() if isinstance(levels, Mapping) else levels
+    return math.sqrt(sum(max(0.0, v - REST_LEVEL) ** 2 for v in values))
+
+
+_GL_CHOSEN = False
+
+
+def select_gl() -> None:
+    """Choose the headless GL backend once per process, before MuJoCo renders: EGL, then
+    OSMesa (MUJOCO_GL honoured strictly); only checked when MuJoCo is already imported."""
+    global _GL_CHOSEN
+    if not _GL_CHOSEN:
+        gl.select(probe=gl.imported_backend() is None)
+        _GL_CHOSEN = True
+
+
+class PetTask:
+    """The forage task on one body, episode after episode.
+
+    Args:
+        config, body, room, seed, ticks, library: the run configuration (see
+            :func:`task_config`); ``seed`` is the first episode's.
+        task: the task's name (``forage``).
+        pixels: add the ``pixels`` field (a rendered frame) to every observation.
+        size: (width, height) of rendered frames.
+        camera: the MuJoCo camera (overview, chase, follow); the grid draws its room.
+        quality: the MuJoCo render preset (fast, balanced, high).
+        render: frames will be rendered (the GL backend is chosen now, before MuJoCo loads).
+
+    Raises:
+        ConfigError: a bad body, room, task or field, naming the value and the allowed ones.
+    """
+
+    def __init__(self, config: Mapping[str, Any] | str | Path | None = None, *,
+                 body: str | None = None, room: str | None = None, seed: int | None = None,
+                 ticks: int | None = None, library: str | None = None, task: str = "forage",
+                 pixels: bool = False, size: tuple[int, int] = (320, 240),
+                 camera: str = "overview", quality: str = "fast", render: bool = False) -> None:
+        check_one_of("task", task, TASKS)
+        self.config = task_config(config, body=body, room=room, seed=seed, ticks=ticks,
+                                  library=library)
+        self.name = task
+        self.library = config_mod.library(self.config)
+        self.ticks: int = self.config["ticks"]
+        self.tolerance = Tolerance(heading_deg=self.config["heading_tolerance_deg"])
+        check_one_of("camera", camera, CAMERAS)
+        check_one_of("quality", quality, QUALITIES)
+        ok = (isinstance(size, (tuple, list)) and len(size) == 2
+              and all(isinstance(v, int) and not isinstance(v, bool) and v > 0 for v in size))
+        if not ok:
+            raise ConfigError(f"size must be (width, height) in pixels, got {size!r}")
+        self.size, self.camera, self.quality = (size[0], size[1]), camera, quality
+        self.pixels = pixels
+        self.fields: tuple[Field, ...] = fields(PRIMITIVES, self.library.needs,
+                                                self.size if pixels else None)
+        self._primitive_fields = tuple(f.name for f in self.fields if f.name in PRIMITIVES)
+        self.body: Any = None
+        self.physics: Any = None  # the MuJoCo body's dm_control Physics; None on the grid
+        self.seed: int | None = None
+        self.tick = 0
+        self.ended: str | None = None  # why the episode ended, once it has
+        self.derived = DerivedNeeds(self.library.derived_needs, self.tolerance)
+        self._drive = 0.0
+        self._trail: deque[tuple[float, float, str]] = deque(maxlen=TRAIL)
+        self._frames: Any = None
+        self._frame: tuple[int, np.ndarray] | None = None
+        if self.config["body"] == "mujoco" and (pixels or render):
+            select_gl()
+
+    # -- episodes ---------------------------------------------------------------------------
+    def reset(self, seed: int) -> dict[str, Any]:
+        """Start an episode with a fresh body built for ``seed``; returns its first observation.
+
+        Raises:
+            ConfigError: ``seed`` is not an integer >= 0.
+        """
+        if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
+            raise ConfigError(f"seed must be an integer >= 0, got {seed!r}")
+        self._close_episode()
+        cfg = {**self.config, "seed": int(seed)}
+        body = make_body(cfg)
+        self.library.check(body.primitives, body.need_names, cfg["body"])
+        self.body, self.seed, self.tick, self.ended = body, int(seed), 0, None
+        self.physics = getattr(body, "physics", None)
+        self.derived = DerivedNeeds(self.library.derived_needs, self.tolerance)
+        self._drive = drive([self.need(n) for n in self.library.needs])
+        return self.observation()
+
+    def step(self, action: Any) -> tuple[dict[str, Any], float, bool, bool]:
+        """Initiate the action's movement, advance one tick; (observation, reward, terminated,
+        truncated).
+
+        Raises:
+            ActionError: the action is not one of the nine movements.
+            EpisodeEnded: the episode has ended (or never started); reset first.
+        """
+        body = self.body
+        if body is None:
+            raise EpisodeEnded("step() before reset(): call reset() first")
+        if self.ended is not None:
+            raise EpisodeEnded(f"step() after the episode ended ({self.ended} at tick "
+                               f"{self.tick}); call reset() first")
+        for symbol in PRIMITIVES_OF[check_action(action)]:
+            body.primitives[symbol].initiate()
+        body.tick()
+        if self.derived.levels:
+            self.derived.update(self._read)
+        self.tick += 1
+        if self.physics is None:  # the grid frames' trail
+            x, y, _, _ = body.pose()
+            self._trail.append((x, y, self.activity))
+        before, self._drive = self._drive, drive([self.need(n) for n in self.library.needs])
+        terminated = self._terminated()
+        truncated = not terminated and self.tick >= self.ticks
+        if terminated or truncated:
+            self.ended = self.ended or "tick limit"
+        return self.observation(), before - self._drive, terminated, truncated
+
+    def close(self) -> None:
+        """Free the episode's body and frame source (idempotent)."""
+        self._close_episode()
+        self.body = self.physics = None
+
+    # -- what the episode is now --------------------------------------------------------------
+    def need(self, name: str) -> float:
+        """A need's level now: a derived one, else the body's."""
+        level = self.derived.levels.get(name)
+        return level.value if level is not None else self.body.need(name)
+
+    @property
+    def activity(self) -> str:
+        """What the pet did in the last tick (eating, playing, moving, idle, a derived need's)."""
+        return self.derived.activity(self.body.activity)
+
+    @property
+    def drive_level(self) -> float:
+        """The drive now (see the module docstring)."""
+        return self._drive
+
+    def observation(self) -> dict[str, Any]:
+        """The observation now: fresh arrays, in the order of :attr:`fields`."""
+        primitives = self.body.primitives
+        obs: dict[str, Any] = {s: encode(primitives[s].read()) for s in self._primitive_fields}
+        for n in self.library.needs:
+            obs[n] = np.array(self.need(n), np.float64)
+        if self.pixels:
+            obs["pixels"] = self.render()
+        return obs
+
+    def render(self) -> np.ndarray:
+        """A frame of the pet now, a new (height, width, 3) uint8 array: the MuJoCo camera
+        through dm_control's ``physics.render``, or the grid room drawn with numpy."""
+        if self.body is None:
+            raise EpisodeEnded("render() before reset()")
+        if self._frame is not None and self._frame[0] == self.tick:
+            return self._frame[1].copy()
+        if self._frames is None:
+            self._frames = self._frame_source()
+        frame = self._frames()
+        self._frame = (self.tick, frame)
+        return frame.copy()
+
+    # -- internals --------------------------------------------------------------------------
+    def _read(self, source: str) -> object:
+        primitive = self.body.primitives.get(source)
+        return primitive.read() if primitive is not None else self.need(source)
+
+    def _terminated(self) -> bool:
+        if "hunger" in self.library.needs and self.need("hunger") >= 1.0:
+            self.ended = "battery empty"
+        if self.ended is None and self.physics is not None and self.physics.upright() < TIPPED:
+            self.ended = "tipped over"
+        return self.ended is not None
+
+    def _frame_source(self) -> Any:
+        w, h = self.size
+        if self.physics is None:
+            from embodied_pet.record.colours import activity_colours
+            from embodied_pet.record.frames import GridFrames
+
+            frames = GridFrames(self.body, self.size,
+                                activity_colours=activity_colours(self.library))
+            return lambda: frames.render(self._trail)
+        select_gl()
+        physics, q = self.physics, QUALITIES[self.quality]
+        model = physics.model.ptr
+        ow, oh = model.vis.global_.offwidth, model.vis.global_.offheight
+        if w > ow or h > oh:
+            raise ConfigError(f"size {w}x{h} exceeds the model's off-screen buffer {ow}x{oh}")
+        model.vis.quality.offsamples = q.msaa  # read once, when the rendering context is made
+        flags = {"shadow": q.shadow, "reflection": q.reflection, "skybox": q.skybox}
+        try:
+            physics.contexts  # noqa: B018 - make the GL context now, to report a failure here
+        except Exception as err:
+            backend = gl.imported_backend() or ""
+            raise gl.GLBackendError(
+                f"MuJoCo rendering failed with MUJOCO_GL={backend}: {err}; fix: "
+                f"{gl.FIXES.get(backend, 'set MUJOCO_GL=egl or osmesa')}") from err
+        return lambda: physics.render(h, w, camera_id=self.camera, render_flag_overrides=flags)
+
+    def _close_episode(self) -> None:
+        if self._frames is not None and self.physics is not None:
+            self.physics.free()  # its GL context; the body is not used again
+        self._frames, self._frame = None, None
+        self._trail.clear()
+        close = getattr(self.body, "close", None)
+        if close is not None:
+            close()

@@ -1,0 +1,47 @@
+"""The pet's tasks as dm_env environments, loaded like dm_control's suite.
+
+::
+
+    from embodied_pet import suite
+    env = suite.load(body="mujoco", task="forage", seed=0)
+    timestep = env.reset()
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from embodied_pet.config import BODIES
+from embodied_pet.envs.dm import PetEnvironment
+from embodied_pet.envs.task import TASKS, PetTask
+
+ALL_TASKS = tuple((body, task) for body in BODIES for task in TASKS)
+"""Every (body, task) pair ``load`` accepts."""
+
+
+def load(body: str = "mujoco", task: str = "forage", room: str | None = None,
+         seed: int | None = None, *, ticks: int | None = None, library: str | None = None,
+         config: Mapping[str, Any] | str | Path | None = None, pixels: bool = False,
+         size: tuple[int, int] = (320, 240), camera: str = "overview",
+         quality: str = "fast") -> PetEnvironment:
+    """A dm_env environment of ``task`` on ``body``.
+
+    Args:
+        body: ``mujoco`` or ``grid``.
+        task: ``forage``.
+        room: a room of the body, or ``default``.
+        seed: the first episode's seed (later ones are drawn from a generator it seeds).
+        ticks: the tick limit (truncation; default 2000).
+        library, config: the step library and run-configuration fields (as for
+            ``embodied-pet run --library/--config``).
+        pixels, size, camera, quality: a rendered ``pixels`` observation and how it is drawn.
+
+    Raises:
+        ConfigError: an unknown body, task or room (or a bad field), naming the value and the
+            allowed ones.
+    """
+    return PetEnvironment(PetTask(config, body=body, room=room, seed=seed, ticks=ticks,
+                                  library=library, task=task, pixels=pixels, size=size,
+                                  camera=camera, quality=quality))
