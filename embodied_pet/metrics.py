@@ -190,6 +190,20 @@ def need_histograms(rows: Sequence[Row], needs: Sequence[str]) -> dict[str, list
     return out
 
 
+def share_above(rows: Sequence[Row], need: str, level: float) -> float:
+    """The share of ticks ``need`` spent strictly above ``level`` (its on-threshold: where its
+    process triggers)."""
+    return _ratio(sum(float(r[need]) > level for r in rows), len(rows))
+
+
+def visits_per_1000(rows: Sequence[Row], activity: str) -> float:
+    """How often ``activity`` began per 1000 ticks (a tick of it after a tick without it):
+    dock visits, for ``eating``."""
+    starts = sum(r["activity"] == activity and (i == 0 or rows[i - 1]["activity"] != activity)
+                 for i, r in enumerate(rows))
+    return _ratio(starts * 1000, len(rows))
+
+
 def read_rows(csv_text: str) -> list[dict[str, str]]:
     """Episode rows from ``episode.csv`` text."""
     return list(csv.DictReader(csv_text.splitlines()))

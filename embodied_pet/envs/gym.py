@@ -94,3 +94,15 @@ class PetEnv(gymnasium.Env[dict[str, Any], np.int64]):
         task = self.task
         return {"tick": task.tick, "time": float(task.body.time), "activity": task.activity,
                 "drive": task.drive_level}
+
+
+def task_of(env: gymnasium.Env[Any, Any]) -> PetTask:
+    """The task under a (wrapped) pet env.
+
+    Raises:
+        TypeError: ``env`` is not a pet env.
+    """
+    unwrapped = env.unwrapped
+    if not isinstance(unwrapped, PetEnv):
+        raise TypeError(f"{env} is not a PetEnv (embodied_pet/Pet-v0)")
+    return unwrapped.task

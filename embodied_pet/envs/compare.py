@@ -1,0 +1,149 @@
+"""Policies side by side on the forage task: the structural agent, a random policy, any
+Gymnasium-compatible policy, each on the same seeds of the same Gymnasium env.
+
+A policy is named ``structural``, ``random`` or ``module:attr``; ``attr`` is a factory called
+with the env (a class, a function) that returns the policy: a callable ``obs -> action``, or an
+object with Stable-Baselines3's ``predict(obs) -> (action, state)``. A policy with a
+``reset()`` has it called at the start of every episode. Per episode: the return (undiscounted),
+the mean drive, the share of ticks each need spent above its on-threshold, and how often each
+consummatory activity began per 1000 ticks (``eating``: dock visits), all from the episode
+table (:mod:`embodied_pet.metrics`).
+"""
+
+from __future__ import annotations
+
+import importlib
+import statistics
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import gymnasium
+
+from embodied_pet import config as config_mod
+from embodied_pet import metrics
+from embodied_pet.envs import ENV_ID
+from embodied_pet.envs.episode import EpisodeRecorder
+from embodied_pet.envs.gym import task_of
+from embodied_pet.envs.policy import StructuralPolicy
+from embodied_pet.errors import ConfigError
+
+Policy = Callable[[Mapping[str, Any]], Any]
+BUILT_IN = ("structural", "random")
+
+
+def policy_factory(name: str) -> Callable[[gymnasium.Env], Any]:
+    """The factory a policy name stands for (see the module docstring).
+
+    Raises:
+        ConfigError: the module or attribute cannot be found, naming what was asked for.
+    """
+    if name == "structural":
+        return lambda env: StructuralPolicy(config=task_of(env).config)
+    if name == "random":
+        return lambda env: (lambda obs: env.action_space.sample())
+    module, _, attr = name.partition(":")
+    if not attr:
+        raise ConfigError(f"policy {name!r} must be one of {list(BUILT_IN)} or 'module:attr'")
+    try:
+        factory = getattr(importlib.import_module(module), attr)
+    except (ImportError, AttributeError) as exc:
+        raise ConfigError(f"policy {name!r} cannot be loaded: {exc}") from None
+    return factory
+
+
+def as_policy(made: Any) -> Policy:
+    """A callable ``obs -> action`` from what a factory returned."""
+    predict = getattr(made, "predict", None)
+    if predict is not None:
+        return lambda obs: predict(obs, deterministic=True)[0]
+    if not callable(made):
+        raise ConfigError(f"a policy factory returned {made!r}: neither callable nor with "
+                          "predict(obs)")
+    return made
+
+
+@dataclass
+class Episode:
+    """What one policy achieved in one episode."""
+
+    policy: str
+    seed: int
+    ticks: int
+    ended: str
+    ret: float
+    mean_drive: float
+    above: dict[str, float]  # need -> share of ticks above its on-threshold
+    visits: dict[str, float]  # activity -> starts per 1000 ticks
+
+
+def play(env: gymnasium.Env, policy: Any, seed: int) -> tuple[list[dict[str, str]], float, float,
+                                                              str]:
+    """One episode: (the episode rows as episode.csv holds them, return, mean drive, how it
+    ended)."""
+    act = as_policy(policy)
+    reset = getattr(policy, "reset", None)
+    if reset is not None:
+        reset()
+    env.action_space.seed(seed)
+    obs, _ = env.reset(seed=seed)
+    recorder = EpisodeRecorder(task_of(env), policy)
+    ret, drives, done = 0.0, [], False
+    info: dict[str, Any] = {}
+    while not done:
+        obs, reward, terminated, truncated, info = env.step(act(obs))
+        recorder.record()
+        ret += float(reward)
+        drives.append(info["drive"])
+        done = terminated or truncated
+    close = getattr(policy, "close", None)
+    if close is not None:
+        close()
+    return (metrics.read_rows(recorder.to_csv()), ret, statistics.fmean(drives),
+            str(info.get("ended", "")))
+
+
+def compare(policies: Sequence[str], body: str, seeds: Sequence[int], ticks: int,
+            room: str | None = None, config: Mapping[str, Any] | str | Path | None = None,
+            ) -> list[Episode]:
+    """Every policy on every seed, on one env; episodes in policy, then seed order."""
+    env = gymnasium.make(ENV_ID, body=body, room=room, ticks=ticks, config=config)
+    task = task_of(env)
+    on = {p.need: p.on_above for p in config_mod.policies(task.config)}
+    activities = [p.activity for p in task.library.processes if p.activity]
+    out = []
+    for name in policies:
+        policy = policy_factory(name)(env)
+        for seed in seeds:
+            rows, ret, drive, ended = play(env, policy, seed)
+            out.append(Episode(name, seed, len(rows), ended, ret, drive,
+                               {n: metrics.share_above(rows, n, level) for n, level in on.items()},
+                               {a: metrics.visits_per_1000(rows, a) for a in activities}))
+    env.close()
+    return out
+
+
+def table(episodes: Sequence[Episode], thresholds: Mapping[str, float]) -> str:
+    """The episodes as a text table, then each policy's mean over its seeds."""
+    needs = list(thresholds)
+    activities = list(episodes[0].visits) if episodes else []
+    heads = ["policy", "seed", "ticks", "ended", "return", "mean drive",
+             *(f"{n}>{thresholds[n]:g}" for n in needs),
+             *("dock visits/1000" if a == "eating" else f"{a}/1000" for a in activities)]
+
+    def cells(e: Episode | None, rows: Sequence[Episode]) -> list[str]:
+        mean = statistics.fmean
+        return [rows[0].policy, "mean" if e is None else str(e.seed),
+                f"{mean(r.ticks for r in rows):.0f}", "" if e is None else e.ended,
+                f"{mean(r.ret for r in rows):+.3f}",
+                f"{mean(r.mean_drive for r in rows):.3f}",
+                *(f"{100 * mean(r.above[n] for r in rows):.1f}%" for n in needs),
+                *(f"{mean(r.visits[a] for r in rows):.1f}" for a in activities)]
+
+    lines = [cells(e, [e]) for e in episodes]
+    for name in dict.fromkeys(e.policy for e in episodes):
+        lines.append(cells(None, [e for e in episodes if e.policy == name]))
+    widths = [max(len(h), *(len(r[i]) for r in lines)) for i, h in enumerate(heads)]
+    fmt = "  ".join(f"{{:<{w}}}" if i == 0 else f"{{:>{w}}}" for i, w in enumerate(widths))
+    return "\n".join(fmt.format(*r) for r in (heads, *lines))

@@ -1,0 +1,59 @@
+"""Compare policies on the pet's forage task: the structural agent, a random policy and any
+Gymnasium-compatible policy by import path, on the same seeds.
+
+Prints, per policy and seed and as each policy's mean: the return (undiscounted sum of the
+drive-reduction rewards), the mean drive, the share of ticks each need spent above its
+on-threshold, and dock visits (and play bouts) per 1000 ticks.
+
+Usage: python scripts/compare_policies.py [--body grid|mujoco] [--seeds 0-4] [--ticks 2000]
+           [--room NAME] [--config FILE] [--policy module:attr ...]
+
+``--policy module:attr`` names a factory called with the Gymnasium env that returns a callable
+``obs -> action`` or an object with ``predict(obs)`` (Stable-Baselines3); repeat it to add more.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: headless
+
+from embodied_pet import config as config_mod
+from embodied_pet.envs.compare import compare, table
+from embodied_pet.envs.task import task_config
+from embodied_pet.errors import ConfigError
+from embodied_pet.validate import parse_seeds
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--body", default="grid")
+    p.add_argument("--seeds", default="0-2")
+    p.add_argument("--ticks", type=int, default=2000)
+    p.add_argument("--room")
+    p.add_argument("--config")
+    p.add_argument("--policy", action="append", default=[],
+                   help="module:attr of a policy factory (repeatable)")
+    args = p.parse_args()
+    try:
+        seeds = parse_seeds(args.seeds)
+        cfg = task_config(args.config, body=args.body, room=args.room, ticks=args.ticks)
+        start = time.perf_counter()
+        episodes = compare(["structural", "random", *args.policy], args.body, seeds, args.ticks,
+                           room=args.room, config=args.config)
+    except ConfigError as exc:
+        print(f"compare_policies: error: {exc}", file=sys.stderr)
+        return 2
+    thresholds = {pol.need: pol.on_above for pol in config_mod.policies(cfg)}
+    room = cfg["grid"]["layout"] if args.body == "grid" else cfg["mujoco"]["room"]
+    print(f"{args.body} pet, room {room}, seeds {args.seeds}, up to {args.ticks} ticks "
+          f"({time.perf_counter() - start:.0f} s)")
+    print(table(episodes, thresholds))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
