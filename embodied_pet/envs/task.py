@@ -20,18 +20,18 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from embodied_pet import config as config_mod
-from embodied_pet import gl
 from embodied_pet.bodies.factory import make_body
 from embodied_pet.config import BODIES, CAMERAS
 from embodied_pet.core.conditions import Tolerance
 from embodied_pet.core.needs import DerivedNeeds
+from embodied_pet.envs.frames import frame_source, select_gl
 from embodied_pet.envs.interface import PRIMITIVES_OF, Field, check_action, encode, fields
 from embodied_pet.errors import ConfigError, check_one_of
 from embodied_pet.record.frames import QUALITIES
@@ -96,22 +96,9 @@ def task_config(config: Mapping[str, Any] | str | Path | None = None, *, body: s
     return config_mod.validate(cfg)
 
 
-def drive(levels: Mapping[str, float] | list[float]) -> float:
+def drive(levels: Iterable[float]) -> float:
     """The Euclidean norm of the need levels above :data:`REST_LEVEL`."""
-    values = levels.values() if isinstance(levels, Mapping) else levels
-    return math.sqrt(sum(max(0.0, v - REST_LEVEL) ** 2 for v in values))
-
-
-_GL_CHOSEN = False
-
-
-def select_gl() -> None:
-    """Choose the headless GL backend once per process, before MuJoCo renders: EGL, then
-    OSMesa (MUJOCO_GL honoured strictly); only checked when MuJoCo is already imported."""
-    global _GL_CHOSEN
-    if not _GL_CHOSEN:
-        gl.select(probe=gl.imported_backend() is None)
-        _GL_CHOSEN = True
+    return math.sqrt(sum(max(0.0, v - REST_LEVEL) ** 2 for v in levels))
 
 
 class PetTask:
@@ -165,7 +152,7 @@ class PetTask:
         self._frames: Any = None
         self._frame: tuple[int, np.ndarray] | None = None
         if self.config["body"] == "mujoco" and (pixels or render):
-            select_gl()
+            select_gl()  # before MuJoCo is imported, so EGL then OSMesa can be tried
 
     # -- episodes ---------------------------------------------------------------------------
     def reset(self, seed: int) -> dict[str, Any]:
@@ -210,10 +197,11 @@ class PetTask:
             x, y, _, _ = body.pose()
             self._trail.append((x, y, self.activity))
         before, self._drive = self._drive, drive([self.need(n) for n in self.library.needs])
-        terminated = self._terminated()
+        self.ended = self._end()
+        terminated = self.ended is not None
         truncated = not terminated and self.tick >= self.ticks
-        if terminated or truncated:
-            self.ended = self.ended or "tick limit"
+        if truncated:
+            self.ended = "tick limit"
         return self.observation(), before - self._drive, terminated, truncated
 
     def close(self) -> None:
@@ -255,7 +243,8 @@ class PetTask:
         if self._frame is not None and self._frame[0] == self.tick:
             return self._frame[1].copy()
         if self._frames is None:
-            self._frames = self._frame_source()
+            self._frames = frame_source(self.body, self.library, self.size, self.camera,
+                                        self.quality, self._trail)
         frame = self._frames()
         self._frame = (self.tick, frame)
         return frame.copy()
@@ -265,38 +254,13 @@ class PetTask:
         primitive = self.body.primitives.get(source)
         return primitive.read() if primitive is not None else self.need(source)
 
-    def _terminated(self) -> bool:
+    def _end(self) -> str | None:
+        """Why the episode terminates now, or None."""
         if "hunger" in self.library.needs and self.need("hunger") >= 1.0:
-            self.ended = "battery empty"
-        if self.ended is None and self.physics is not None and self.physics.upright() < TIPPED:
-            self.ended = "tipped over"
-        return self.ended is not None
-
-    def _frame_source(self) -> Any:
-        w, h = self.size
-        if self.physics is None:
-            from embodied_pet.record.colours import activity_colours
-            from embodied_pet.record.frames import GridFrames
-
-            frames = GridFrames(self.body, self.size,
-                                activity_colours=activity_colours(self.library))
-            return lambda: frames.render(self._trail)
-        select_gl()
-        physics, q = self.physics, QUALITIES[self.quality]
-        model = physics.model.ptr
-        ow, oh = model.vis.global_.offwidth, model.vis.global_.offheight
-        if w > ow or h > oh:
-            raise ConfigError(f"size {w}x{h} exceeds the model's off-screen buffer {ow}x{oh}")
-        model.vis.quality.offsamples = q.msaa  # read once, when the rendering context is made
-        flags = {"shadow": q.shadow, "reflection": q.reflection, "skybox": q.skybox}
-        try:
-            physics.contexts  # noqa: B018 - make the GL context now, to report a failure here
-        except Exception as err:
-            backend = gl.imported_backend() or ""
-            raise gl.GLBackendError(
-                f"MuJoCo rendering failed with MUJOCO_GL={backend}: {err}; fix: "
-                f"{gl.FIXES.get(backend, 'set MUJOCO_GL=egl or osmesa')}") from err
-        return lambda: physics.render(h, w, camera_id=self.camera, render_flag_overrides=flags)
+            return "battery empty"
+        if self.physics is not None and self.physics.upright() < TIPPED:
+            return "tipped over"
+        return None
 
     def _close_episode(self) -> None:
         if self._frames is not None and self.physics is not None:
