@@ -4,12 +4,12 @@ Per repeat, interleaved because the machine's speed drifts, on the same body, se
 
 - *run*: the configuration ``embodied-pet run --body B --seed S --ticks N --no-video
   --no-rerun`` resolves to (the CLI's own parser), ``runner.build`` then ``runner.step`` for
-  every tick and ``agent.close()``: the run's tick loop (trace and episode table included;
-  building the body and writing the run folder are outside the timing);
-- *env*: ``gymnasium.make("embodied_pet/Pet-v0", ...)`` reset with the seed, then for every tick
-  ``StructuralPolicy`` on the observation, ``env.step`` (through Gymnasium's wrappers) and an
-  ``EpisodeRecorder`` row, then ``policy.close()``: the same work plus the interface (building
-  the body at reset is outside the timing, as for the run).
+  every tick and ``agent.close()``: the run's episode, trace and episode table included (writing
+  the run folder is not);
+- *env*: ``envs.episode.play`` on ``gymnasium.make("embodied_pet/Pet-v0", ...)`` (made once):
+  ``reset(seed=S)`` builds the body, then for every tick ``StructuralPolicy`` on the
+  observation, ``env.step`` through Gymnasium's wrappers and an ``EpisodeRecorder`` row, then
+  ``policy.close()``: the same work plus the interface.
 
 Both must give the same episode.csv; the script says so and prints ticks/s and env/run.
 
@@ -28,12 +28,13 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: headless
 import gymnasium
 
 from embodied_pet import cli, runner
-from embodied_pet.envs import ENV_ID, EpisodeRecorder, StructuralPolicy
+from embodied_pet.envs import ENV_ID, StructuralPolicy
+from embodied_pet.envs.episode import play
 
 
 def time_run(cfg: dict) -> tuple[float, str]:
-    ep = runner.build(cfg)
     start = time.perf_counter()
+    ep = runner.build(cfg)
     for _ in range(cfg["ticks"]):
         runner.step(ep)
     ep.agent.close()
@@ -42,16 +43,9 @@ def time_run(cfg: dict) -> tuple[float, str]:
 
 def time_env(env: gymnasium.Env, seed: int) -> tuple[float, str]:
     policy = StructuralPolicy()
-    obs, _ = env.reset(seed=seed)
-    recorder = EpisodeRecorder(env.unwrapped.task, policy)
     start = time.perf_counter()
-    done = False
-    while not done:
-        obs, _, terminated, truncated, _ = env.step(policy(obs))
-        recorder.record()
-        done = terminated or truncated
-    policy.close()
-    return time.perf_counter() - start, recorder.to_csv()
+    played = play(env, policy, seed)
+    return time.perf_counter() - start, played.table.to_csv()
 
 
 def main() -> None:

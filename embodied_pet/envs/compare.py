@@ -24,7 +24,7 @@ import gymnasium
 from embodied_pet import config as config_mod
 from embodied_pet import metrics
 from embodied_pet.envs import ENV_ID
-from embodied_pet.envs.episode import EpisodeRecorder
+from embodied_pet.envs.episode import play
 from embodied_pet.envs.gym import task_of
 from embodied_pet.envs.policy import StructuralPolicy
 from embodied_pet.errors import ConfigError
@@ -54,14 +54,14 @@ def policy_factory(name: str) -> Callable[[gymnasium.Env], Any]:
 
 
 def as_policy(made: Any) -> Policy:
-    """A callable ``obs -> action`` from what a factory returned."""
+    """A callable ``obs -> action`` from what a factory returned (itself, when callable)."""
+    if callable(made):
+        return made  # type: ignore[no-any-return]
     predict = getattr(made, "predict", None)
     if predict is not None:
         return lambda obs: predict(obs, deterministic=True)[0]
-    if not callable(made):
-        raise ConfigError(f"a policy factory returned {made!r}: neither callable nor with "
-                          "predict(obs)")
-    return made
+    raise ConfigError(f"a policy factory returned {made!r}: neither callable nor with "
+                      "predict(obs)")
 
 
 @dataclass
@@ -78,32 +78,6 @@ class Episode:
     visits: dict[str, float]  # activity -> starts per 1000 ticks
 
 
-def play(env: gymnasium.Env, policy: Any, seed: int) -> tuple[list[dict[str, str]], float, float,
-                                                              str]:
-    """One episode: (the episode rows as episode.csv holds them, return, mean drive, how it
-    ended)."""
-    act = as_policy(policy)
-    reset = getattr(policy, "reset", None)
-    if reset is not None:
-        reset()
-    env.action_space.seed(seed)
-    obs, _ = env.reset(seed=seed)
-    recorder = EpisodeRecorder(task_of(env), policy)
-    ret, drives, done = 0.0, [], False
-    info: dict[str, Any] = {}
-    while not done:
-        obs, reward, terminated, truncated, info = env.step(act(obs))
-        recorder.record()
-        ret += float(reward)
-        drives.append(info["drive"])
-        done = terminated or truncated
-    close = getattr(policy, "close", None)
-    if close is not None:
-        close()
-    return (metrics.read_rows(recorder.to_csv()), ret, statistics.fmean(drives),
-            str(info.get("ended", "")))
-
-
 def compare(policies: Sequence[str], body: str, seeds: Sequence[int], ticks: int,
             room: str | None = None, config: Mapping[str, Any] | str | Path | None = None,
             ) -> list[Episode]:
@@ -114,10 +88,11 @@ def compare(policies: Sequence[str], body: str, seeds: Sequence[int], ticks: int
     activities = [p.activity for p in task.library.processes if p.activity]
     out = []
     for name in policies:
-        policy = policy_factory(name)(env)
+        policy = as_policy(policy_factory(name)(env))
         for seed in seeds:
-            rows, ret, drive, ended = play(env, policy, seed)
-            out.append(Episode(name, seed, len(rows), ended, ret, drive,
+            played = play(env, policy, seed)
+            rows = metrics.read_rows(played.table.to_csv())
+            out.append(Episode(name, seed, len(rows), played.ended, played.ret, played.mean_drive,
                                {n: metrics.share_above(rows, n, level) for n, level in on.items()},
                                {a: metrics.visits_per_1000(rows, a) for a in activities}))
     env.close()

@@ -8,8 +8,14 @@ policy leaves every process inactive and the step path empty.
 
 from __future__ import annotations
 
+import statistics
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from typing import Any
 
+import gymnasium
+
+from embodied_pet.envs.gym import task_of
 from embodied_pet.envs.task import PetTask
 from embodied_pet.record.episode import EpisodeTable, columns
 
@@ -44,3 +50,48 @@ class EpisodeRecorder:
     def to_csv(self) -> str:
         """The table as episode.csv holds it."""
         return self.table.to_csv()
+
+
+@dataclass(frozen=True)
+class Played:
+    """One episode of a pet env under a policy.
+
+    Attributes:
+        table: the episode table (episode.csv's rows).
+        ret: the return, the undiscounted sum of the rewards.
+        mean_drive: the drive averaged over the ticks.
+        ended: why it ended (tick limit, battery empty, tipped over).
+    """
+
+    table: EpisodeTable
+    ret: float
+    mean_drive: float
+    ended: str
+
+
+def play(env: gymnasium.Env[Any, Any], policy: Callable[[Mapping[str, Any]], Any],
+         seed: int) -> Played:
+    """Run one episode of a Gymnasium pet env from ``reset(seed=seed)`` until it ends.
+
+    ``policy`` maps an observation to an action; its ``reset()`` and ``close()`` are called
+    before and after the episode when it has them (a StructuralPolicy does). The action space
+    is seeded with ``seed`` too, so a policy that samples it is reproducible.
+    """
+    reset = getattr(policy, "reset", None)
+    if reset is not None:
+        reset()
+    env.action_space.seed(seed)
+    obs, _ = env.reset(seed=seed)
+    recorder = EpisodeRecorder(task_of(env), policy)
+    ret, drives, done = 0.0, [], False
+    info: dict[str, Any] = {}
+    while not done:
+        obs, reward, terminated, truncated, info = env.step(policy(obs))
+        recorder.record()
+        ret += float(reward)
+        drives.append(info["drive"])
+        done = terminated or truncated
+    close = getattr(policy, "close", None)
+    if close is not None:
+        close()
+    return Played(recorder.table, ret, statistics.fmean(drives), str(info.get("ended", "")))

@@ -12,6 +12,8 @@ import pytest
 
 from embodied_pet import suite
 from embodied_pet.envs import EpisodeRecorder, StructuralPolicy
+from embodied_pet.envs.episode import play
+from embodied_pet.record.episode import EpisodeTable
 
 TICKS = 300
 SEED = 1
@@ -40,16 +42,9 @@ def run_folders(tmp_path_factory: pytest.TempPathFactory):
 def gym_episode(body: str, **kwargs):
     env = gymnasium.make("embodied_pet/Pet-v0", body=body, ticks=TICKS, **kwargs)
     policy = StructuralPolicy(library=kwargs.get("library"))
-    obs, _ = env.reset(seed=SEED)
-    recorder = EpisodeRecorder(env.unwrapped.task, policy)
-    done = False
-    while not done:
-        obs, _, terminated, truncated, _ = env.step(policy(obs))
-        recorder.record()
-        done = terminated or truncated
-    policy.close()
+    played = play(env, policy, seed=SEED)
     env.close()
-    return recorder, policy
+    return played.table, policy
 
 
 def dm_episode(body: str):
@@ -62,13 +57,13 @@ def dm_episode(body: str):
         recorder.record()
     policy.close()
     env.close()
-    return recorder, policy
+    return recorder.table, policy
 
 
 @pytest.fixture(scope="module")
 def episodes():
-    """``(interface, body) -> (recorder, policy)``, each run once."""
-    made: dict[tuple[str, str], tuple[EpisodeRecorder, StructuralPolicy]] = {}
+    """``(interface, body) -> (episode table, policy)``, each run once."""
+    made: dict[tuple[str, str], tuple[EpisodeTable, StructuralPolicy]] = {}
 
     def episode(interface: str, body: str):
         key = (interface, body)
@@ -87,8 +82,8 @@ def trace_events(folder) -> list[dict]:
 @pytest.mark.parametrize("interface", ["gymnasium", "dm_env"])
 def test_the_structural_policy_writes_the_episode_csv_of_embodied_pet_run(
         run_folders, episodes, interface: str, body: str) -> None:
-    recorder, _ = episodes(interface, body)
-    assert recorder.to_csv() == (run_folders(body) / "episode.csv").read_text()
+    table, _ = episodes(interface, body)
+    assert table.to_csv() == (run_folders(body) / "episode.csv").read_text()
 
 
 def test_on_mujoco_the_policys_trace_is_the_runs_trace(run_folders, episodes) -> None:
@@ -123,7 +118,7 @@ def test_a_librarys_derived_needs_are_the_environments_and_reproduce_the_run() -
     cfg = config.defaults(config.load_library(lib))
     cfg.update(body="grid", seed=SEED, ticks=TICKS, library=lib)
     expected = runner.simulate(config.validate(cfg)).table
-    recorder, _ = gym_episode("grid", library=lib)
-    assert "curiosity" in recorder.table.columns
-    assert "exploring" in recorder.table.column("activity")
-    assert recorder.to_csv() == expected.to_csv()
+    table, _ = gym_episode("grid", library=lib)
+    assert "curiosity" in table.columns
+    assert "exploring" in table.column("activity")
+    assert table.to_csv() == expected.to_csv()
