@@ -102,3 +102,18 @@ def test_bad_names_and_actions_name_the_value_and_the_allowed_ones() -> None:
     env.reset()
     with pytest.raises(ActionError, match="action 12 .*0 none, 1 \\+x"):
         env.step(12)
+
+
+def test_episode_seeds_follow_the_same_sequence_as_the_gymnasium_envs() -> None:
+    import gymnasium
+
+    import embodied_pet.envs  # noqa: F401 - registers the Gymnasium id
+
+    dm = suite.load(body="grid", seed=9)
+    gym = gymnasium.make("embodied_pet/Pet-v0", body="grid", seed=9)
+    dm_seeds, gym_seeds = [], []
+    for _ in range(3):
+        dm.reset()
+        dm_seeds.append(dm.task.seed)
+        gym_seeds.append(gym.reset()[1]["seed"])
+    assert dm_seeds == gym_seeds and dm_seeds[0] == 9 and len(set(dm_seeds)) == 3
