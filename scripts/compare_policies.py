@@ -21,8 +21,7 @@ import time
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: headless
 
-from embodied_pet import config as config_mod
-from embodied_pet.envs.compare import compare, table
+from embodied_pet.envs.compare import compare, on_thresholds, table
 from embodied_pet.envs.task import task_config
 from embodied_pet.errors import ConfigError
 from embodied_pet.validate import parse_seeds
@@ -47,7 +46,7 @@ def main() -> int:
     except ConfigError as exc:
         print(f"compare_policies: error: {exc}", file=sys.stderr)
         return 2
-    thresholds = {pol.need: pol.on_above for pol in config_mod.policies(cfg)}
+    thresholds = on_thresholds(cfg)
     room = cfg["grid"]["layout"] if args.body == "grid" else cfg["mujoco"]["room"]
     print(f"{args.body} pet, room {room}, seeds {args.seeds}, up to {args.ticks} ticks "
           f"({time.perf_counter() - start:.0f} s)")

@@ -78,13 +78,18 @@ class Episode:
     visits: dict[str, float]  # activity -> starts per 1000 ticks
 
 
+def on_thresholds(cfg: Mapping[str, Any]) -> dict[str, float]:
+    """Each need's on-threshold: where its process triggers (the arbiter's, as configured)."""
+    return {p.need: p.on_above for p in config_mod.policies(dict(cfg))}
+
+
 def compare(policies: Sequence[str], body: str, seeds: Sequence[int], ticks: int,
             room: str | None = None, config: Mapping[str, Any] | str | Path | None = None,
             ) -> list[Episode]:
     """Every policy on every seed, on one env; episodes in policy, then seed order."""
     env = gymnasium.make(ENV_ID, body=body, room=room, ticks=ticks, config=config)
     task = task_of(env)
-    on = {p.need: p.on_above for p in config_mod.policies(task.config)}
+    on = on_thresholds(task.config)
     activities = [p.activity for p in task.library.processes if p.activity]
     out = []
     for name in policies:
