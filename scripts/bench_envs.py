@@ -1,17 +1,22 @@
 """Benchmark: ticks/s of the env driven by the structural policy vs `embodied-pet run` (aim >= 0.9).
 
-Per repeat, interleaved because the machine's speed drifts, on the same body, seed and ticks:
+The two run the same episode (body, seed, ticks) side by side, **tick by tick**: each tick of
+the run is followed (on odd ticks: preceded) by the same tick of the env, and each side's
+ticks are timed apart. The machine's speed drifts by tens of percent over seconds; lock-step
+puts both sides under the same drift, so their ratio holds where episode-by-episode timings
+do not.
 
 - *run*: the configuration ``embodied-pet run --body B --seed S --ticks N --no-video
   --no-rerun`` resolves to (the CLI's own parser), ``runner.build`` then ``runner.step`` for
   every tick and ``agent.close()``: the run's episode, trace and episode table included (writing
   the run folder is not);
-- *env*: ``envs.episode.play`` on ``gymnasium.make("embodied_pet/Pet-v0", ...)`` (made once):
-  ``reset(seed=S)`` builds the body, then for every tick ``StructuralPolicy`` on the
-  observation, ``env.step`` through Gymnasium's wrappers and an ``EpisodeRecorder`` row, then
-  ``policy.close()``: the same work plus the interface.
+- *env*: ``gymnasium.make("embodied_pet/Pet-v0", ...)`` (made once), ``reset(seed=S)`` (builds
+  the body), then for every tick ``StructuralPolicy`` on the observation, ``env.step`` through
+  Gymnasium's wrappers and an ``EpisodeRecorder`` row, then ``policy.close()``: the same work
+  plus the interface.
 
-Both must give the same episode.csv; the script says so and prints ticks/s and env/run.
+Both must write the same episode.csv; the script says so and prints ticks/s and env/run per
+repeat and their median.
 
 Usage: python scripts/bench_envs.py [--body mujoco|grid] [--ticks N] [--repeats R] [--seed S]
 """
@@ -28,24 +33,45 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: headless
 import gymnasium
 
 from embodied_pet import cli, runner
-from embodied_pet.envs import ENV_ID, StructuralPolicy
-from embodied_pet.envs.episode import play
+from embodied_pet.envs import ENV_ID, EpisodeRecorder, StructuralPolicy
+from embodied_pet.envs.gym import task_of
 
 
-def time_run(cfg: dict) -> tuple[float, str]:
-    start = time.perf_counter()
+def lockstep(cfg: dict, env: gymnasium.Env, seed: int) -> tuple[float, float, bool]:
+    """(run seconds, env seconds, same episode.csv) of one episode run side by side."""
+    clock = time.perf_counter
+    t0 = clock()
     ep = runner.build(cfg)
-    for _ in range(cfg["ticks"]):
-        runner.step(ep)
-    ep.agent.close()
-    return time.perf_counter() - start, ep.table.to_csv()
-
-
-def time_env(env: gymnasium.Env, seed: int) -> tuple[float, str]:
+    t1 = clock()
     policy = StructuralPolicy()
-    start = time.perf_counter()
-    played = play(env, policy, seed)
-    return time.perf_counter() - start, played.table.to_csv()
+    obs, _ = env.reset(seed=seed)
+    recorder = EpisodeRecorder(task_of(env), policy)
+    t2 = clock()
+    run_s, env_s = t1 - t0, t2 - t1
+    for i in range(cfg["ticks"]):
+        if i % 2:  # alternate which side goes first
+            a = clock()
+            obs, *_ = env.step(policy(obs))
+            recorder.record()
+            b = clock()
+            runner.step(ep)
+            c = clock()
+            env_s, run_s = env_s + b - a, run_s + c - b
+        else:
+            a = clock()
+            runner.step(ep)
+            b = clock()
+            obs, *_ = env.step(policy(obs))
+            recorder.record()
+            c = clock()
+            run_s, env_s = run_s + b - a, env_s + c - b
+    t0 = clock()
+    ep.agent.close()
+    t1 = clock()
+    policy.close()
+    t2 = clock()
+    run_s, env_s = run_s + t1 - t0, env_s + t2 - t1
+    return run_s, env_s, recorder.to_csv() == ep.table.to_csv()
 
 
 def main() -> None:
@@ -59,24 +85,18 @@ def main() -> None:
             "--no-video", "--no-rerun"]
     cfg = cli.resolve_config(cli.parser().parse_args(argv))
     env = gymnasium.make(ENV_ID, body=args.body, seed=args.seed, ticks=args.ticks)
-    run_s, env_s, same = [], [], True
-    for _ in range(args.repeats):  # interleaved: the machine's speed drifts
-        t, run_csv = time_run(cfg)
-        run_s.append(t)
-        t, env_csv = time_env(env, args.seed)
-        env_s.append(t)
-        same = same and env_csv == run_csv
+    n, ratios, same = args.ticks, [], True
+    print(f"{args.body} pet, seed {args.seed}, {n} ticks, run and env in lock-step")
+    print("repeat  embodied-pet run --no-video --no-rerun  env + StructuralPolicy  env/run")
+    for r in range(args.repeats):
+        run_s, env_s, equal = lockstep(cfg, env, args.seed)
+        same = same and equal
+        ratios.append(run_s / env_s)  # ticks/s of the env over ticks/s of the run
+        print(f"{r + 1:>6}  {n / run_s:>30.0f} ticks/s  {n / env_s:>14.0f} ticks/s  "
+              f"{ratios[-1]:>7.3f}")
     env.close()
-    n = args.ticks
-    ratios = [r / e for r, e in zip(run_s, env_s)]  # ticks/s env over ticks/s run
-    print(f"{args.body} pet, seed {args.seed}, {n} ticks, {args.repeats} interleaved repeats; "
-          f"same episode.csv: {'yes' if same else 'NO'}")
-    print(f"embodied-pet run --no-video --no-rerun  best {n / min(run_s):8.0f} ticks/s  "
-          f"median {n / statistics.median(run_s):8.0f} ticks/s")
-    print(f"env + StructuralPolicy                  best {n / min(env_s):8.0f} ticks/s  "
-          f"median {n / statistics.median(env_s):8.0f} ticks/s")
-    print(f"env / run                               best {min(run_s) / min(env_s):8.3f}         "
-          f"median {statistics.median(ratios):8.3f}  (aim >= 0.9)")
+    print(f"median env/run {statistics.median(ratios):.3f} (aim >= 0.9); same episode.csv: "
+          f"{'yes' if same else 'NO'}")
 
 
 if __name__ == "__main__":
