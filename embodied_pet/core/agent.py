@@ -89,12 +89,8 @@ class Agent:
         self.path = self.executor.path()
         self.body.tick()
         if self.derived.levels:
-            self.derived.update(self._read)
+            self.derived.update(self.body.primitives, self.need)
         self.tick_count += 1
-
-    def _read(self, source: str) -> object:
-        primitive = self.body.primitives.get(source)
-        return primitive.read() if primitive is not None else self.need(source)
 
     def close(self) -> None:
         """End the episode: the running process stops (its running steps end as

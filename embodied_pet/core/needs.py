@@ -8,8 +8,9 @@ process without a body that knows of it.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from embodied_pet.core.conditions import Condition, Tolerance, value_matches
 
@@ -91,12 +92,16 @@ class DerivedNeeds:
         self.levels = {d.name: Need(d.name, d.initial) for d in self.derived}
         self.serving: DerivedNeed | None = None  # the derived need served in the last tick
 
-    def update(self, read: Callable[[str], object]) -> None:
+    def update(self, primitives: Mapping[str, Any], need: Callable[[str], float]) -> None:
         """After a tick: each need changes by ``per_tick_while`` where its condition holds on
-        ``read(source)`` (a primitive's outcome or a need's level), else by ``per_tick``."""
+        its source (a primitive of ``primitives``, read now, else ``need(source)``), else by
+        ``per_tick``."""
         self.serving = None
         for d in self.derived:
-            served = value_matches(d.while_.expected, read(d.while_.source), self.tolerance)
+            source = d.while_.source
+            primitive = primitives.get(source)
+            value = primitive.read() if primitive is not None else need(source)
+            served = value_matches(d.while_.expected, value, self.tolerance)
             self.levels[d.name].change(d.per_tick_while if served else d.per_tick)
             if served and self.serving is None:
                 self.serving = d

@@ -191,7 +191,7 @@ class PetTask:
             body.primitives[symbol].initiate()
         body.tick()
         if self.derived.levels:
-            self.derived.update(self._read)
+            self.derived.update(body.primitives, self.need)
         self.tick += 1
         if self.physics is None:  # the grid frames' trail
             x, y, _, _ = body.pose()
@@ -250,10 +250,6 @@ class PetTask:
         return frame.copy()
 
     # -- internals --------------------------------------------------------------------------
-    def _read(self, source: str) -> object:
-        primitive = self.body.primitives.get(source)
-        return primitive.read() if primitive is not None else self.need(source)
-
     def _end(self) -> str | None:
         """Why the episode terminates now, or None."""
         if "hunger" in self.library.needs and self.need("hunger") >= 1.0:
