@@ -149,12 +149,7 @@ def _add_validate_options(p: argparse.ArgumentParser) -> None:
 
 def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
     """Defaults, then the config file, then the command-line options; validated."""
-    if args.config:
-        cfg = config_mod.load(args.config, args.library)
-    else:
-        cfg = config_mod.defaults(config_mod.load_library(args.library) if args.library else None)
-        if args.library:
-            cfg["library"] = args.library
+    cfg = config_mod.resolve(args.config, args.library)
     for key in ("body", "ticks", "seed"):
         value = getattr(args, key)
         if value is not None:

@@ -11,6 +11,7 @@ import copy
 import dataclasses
 import json
 import math
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -150,10 +151,23 @@ def read(path: str | Path) -> dict[str, Any]:
 def load(path: str | Path, library_name: str | None = None) -> dict[str, Any]:
     """A config file (fields as in :data:`DEFAULTS`, all optional) over the defaults of its
     library (``library_name`` when given, else the file's ``library``, else the default)."""
-    data = read(path)
+    return resolve(read(path), library_name)
+
+
+def resolve(config: Mapping[str, Any] | str | Path | None = None,
+            library_name: str | None = None) -> dict[str, Any]:
+    """A configuration (not yet validated): the defaults of its step library, then ``config``
+    (a config file's path, or its fields as a mapping), with ``library`` set.
+
+    The library is ``library_name`` when given, else the one ``config`` names, else the
+    default; its policies give the ``arbiter`` section's fields.
+    """
+    if isinstance(config, (str, Path)):
+        config = read(config)
+    data = dict(config or {})
     name = library_name or data.get("library") or DEFAULT_LIBRARY
-    data = {**data, "library": name}
-    return merge(defaults(load_library(name) if isinstance(name, str) else None), data)
+    return merge(defaults(load_library(name) if isinstance(name, str) else None),
+                 {**data, "library": name})
 
 
 def _number(cfg: dict[str, Any], key: str, where: str, lo: float, hi: float,

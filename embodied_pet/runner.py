@@ -76,27 +76,51 @@ def build(cfg: dict[str, Any], record_trace: bool = True, table_sink: IO[str] | 
     library = config_mod.library(cfg)
     body = make_body(cfg)
     library.check(body.primitives, body.need_names, cfg["body"])
-    mode = cfg["trace"] if record_trace else "off"
-    trace = Trace(enabled=mode != "off", detail=mode == "full", sink=trace_sink,
-                  keep=trace_sink is None)
-    arbiter = Arbiter(config_mod.policies(cfg), trace)
-    agent = Agent(body, library.make_processes(), arbiter, trace,
-                  Tolerance(heading_deg=cfg["heading_tolerance_deg"]), library.derived_needs)
+    trace = make_trace(cfg, record_trace, trace_sink)
+    agent = make_agent(cfg, library, body, trace)
     table = EpisodeTable(columns(library.needs, [p.name for p in library.processes],
                                  body.extra_columns), sink=table_sink)
     return Episode(cfg, library, body, agent, trace, table)
 
 
+def make_trace(cfg: dict[str, Any], record: bool = True, sink: IO[str] | None = None) -> Trace:
+    """The trace a configuration asks for (``cfg["trace"]``; ``record`` False turns it off),
+    streamed to ``sink`` (then no event stays in memory) or kept."""
+    mode = cfg["trace"] if record else "off"
+    return Trace(enabled=mode != "off", detail=mode == "full", sink=sink, keep=sink is None)
+
+
+def make_agent(cfg: dict[str, Any], library: StepLibrary, body: Any, trace: Trace,
+               derived: bool = True) -> Agent:
+    """The library's agent on ``body``: fresh processes, the configured arbiter and tolerance.
+
+    Args:
+        derived: the agent updates the library's derived needs; False when someone else does
+            (an environment, whose observation carries them).
+    """
+    arbiter = Arbiter(config_mod.policies(cfg), trace)
+    return Agent(body, library.make_processes(), arbiter, trace,
+                 Tolerance(heading_deg=cfg["heading_tolerance_deg"]),
+                 library.derived_needs if derived else ())
+
+
+def episode_row(tick: int, body: Any, need: Callable[[str], float], needs: Sequence[str],
+                active: str | None, processes: Sequence[str], activity: str,
+                path: str) -> tuple[Any, ...]:
+    """One row of episode.csv: the tick, the body's time, each need, each process's state,
+    the pose, the activity, the step path and the body's own columns."""
+    x, y, hx, hy = body.pose()
+    return (tick, body.time, *(need(n) for n in needs), *(active == p for p in processes),
+            x, y, hx, hy, activity, path, *body.extras())
+
+
 def step(ep: Episode) -> None:
     """One tick of the agent, recorded as a row of the episode table."""
-    agent, body = ep.agent, ep.body
+    agent = ep.agent
     t = agent.tick_count
     agent.tick()
-    x, y, hx, hy = body.pose()
-    active = agent.arbiter.active_process
-    ep.table.append((t, body.time, *(agent.need(n) for n in ep.needs),
-                     *(active == p for p in ep.process_names),
-                     x, y, hx, hy, agent.activity, agent.path, *body.extras()))
+    ep.table.append(episode_row(t, ep.body, agent.need, ep.needs, agent.arbiter.active_process,
+                                ep.process_names, agent.activity, agent.path))
 
 
 def run(cfg: dict[str, Any], out: str | Path, recorders: Sequence[Recorder] = (),

@@ -20,7 +20,7 @@ from typing import Any
 
 from embodied_pet import config as config_mod
 from embodied_pet.errors import ConfigError
-from embodied_pet.libraries import DEFAULT_LIBRARY, load_library
+from embodied_pet.libraries import DEFAULT_LIBRARY
 from embodied_pet.validate.backends import BACKENDS, run_jobs
 from embodied_pet.validate.criteria import (
     DEFAULT_CRITERIA,
@@ -75,17 +75,6 @@ def _check_sweep(bodies: Sequence[str], rooms: Sequence[str], seeds: Sequence[in
         raise ConfigError("--seeds is empty; e.g. 0-7")
     if isinstance(ticks, bool) or not isinstance(ticks, int) or ticks < 1:
         raise ConfigError(f"--ticks must be an integer >= 1, got {ticks!r}")
-
-
-def _base_config(library: str, config: str | Path | dict[str, Any] | None) -> dict[str, Any]:
-    if config is None:
-        cfg = config_mod.defaults(load_library(library))
-    elif isinstance(config, dict):
-        cfg = config_mod.merge(config_mod.defaults(load_library(library)), config)
-    else:
-        cfg = config_mod.load(config, library)
-    cfg["library"] = library
-    return cfg
 
 
 def _probe(jobs: list[Job]) -> dict[str, dict[str, Any]]:
@@ -153,7 +142,7 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = ("grid", "m
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
                                 or workers < 1):
         raise ConfigError(f"--workers must be an integer >= 1, got {workers!r}")
-    base = _base_config(library, config)
+    base = config_mod.resolve(config, library)
     jobs = make_jobs(base, bodies, rooms, seeds, ticks)
     room_names = {b: rooms_of(b) for b in bodies}
     if criteria is None:

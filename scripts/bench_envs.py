@@ -1,0 +1,103 @@
+"""Benchmark: ticks/s of the env driven by the structural policy vs `embodied-pet run` (aim >= 0.9).
+
+The two run the same episode (body, seed, ticks) side by side, **tick by tick**: each tick of
+the run is followed (on odd ticks: preceded) by the same tick of the env, and each side's
+ticks are timed apart. The machine's speed drifts by tens of percent over seconds; lock-step
+puts both sides under the same drift, so their ratio holds where episode-by-episode timings
+do not.
+
+- *run*: the configuration ``embodied-pet run --body B --seed S --ticks N --no-video
+  --no-rerun`` resolves to (the CLI's own parser), ``runner.build`` then ``runner.step`` for
+  every tick and ``agent.close()``: the run's episode, trace and episode table included (writing
+  the run folder is not);
+- *env*: ``gymnasium.make("embodied_pet/Pet-v0", ...)`` (made once), ``reset(seed=S)`` (builds
+  the body), then for every tick ``StructuralPolicy`` on the observation, ``env.step`` through
+  Gymnasium's wrappers and an ``EpisodeRecorder`` row, then ``policy.close()``: the same work
+  plus the interface.
+
+Both must write the same episode.csv; the script says so and prints ticks/s and env/run per
+repeat and their median.
+
+Usage: python scripts/bench_envs.py [--body mujoco|grid] [--ticks N] [--repeats R] [--seed S]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: headless
+
+import gymnasium
+
+from embodied_pet import cli, runner
+from embodied_pet.envs import ENV_ID, EpisodeRecorder, StructuralPolicy
+from embodied_pet.envs.gym import task_of
+
+
+def lockstep(cfg: dict, env: gymnasium.Env, seed: int) -> tuple[float, float, bool]:
+    """(run seconds, env seconds, same episode.csv) of one episode run side by side."""
+    clock = time.perf_counter
+    t0 = clock()
+    ep = runner.build(cfg)
+    t1 = clock()
+    policy = StructuralPolicy()
+    obs, _ = env.reset(seed=seed)
+    recorder = EpisodeRecorder(task_of(env), policy)
+    t2 = clock()
+    run_s, env_s = t1 - t0, t2 - t1
+    for i in range(cfg["ticks"]):
+        if i % 2:  # alternate which side goes first
+            a = clock()
+            obs, *_ = env.step(policy(obs))
+            recorder.record()
+            b = clock()
+            runner.step(ep)
+            c = clock()
+            env_s, run_s = env_s + b - a, run_s + c - b
+        else:
+            a = clock()
+            runner.step(ep)
+            b = clock()
+            obs, *_ = env.step(policy(obs))
+            recorder.record()
+            c = clock()
+            run_s, env_s = run_s + b - a, env_s + c - b
+    t0 = clock()
+    ep.agent.close()
+    t1 = clock()
+    policy.close()
+    t2 = clock()
+    run_s, env_s = run_s + t1 - t0, env_s + t2 - t1
+    return run_s, env_s, recorder.to_csv() == ep.table.to_csv()
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--body", default="mujoco")
+    p.add_argument("--ticks", type=int, default=2000)
+    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--seed", type=int, default=0)
+    args = p.parse_args()
+    argv = ["run", "--body", args.body, "--seed", str(args.seed), "--ticks", str(args.ticks),
+            "--no-video", "--no-rerun"]
+    cfg = cli.resolve_config(cli.parser().parse_args(argv))
+    env = gymnasium.make(ENV_ID, body=args.body, seed=args.seed, ticks=args.ticks)
+    n, ratios, same = args.ticks, [], True
+    print(f"{args.body} pet, seed {args.seed}, {n} ticks, run and env in lock-step")
+    print("repeat  embodied-pet run --no-video --no-rerun  env + StructuralPolicy  env/run")
+    for r in range(args.repeats):
+        run_s, env_s, equal = lockstep(cfg, env, args.seed)
+        same = same and equal
+        ratios.append(run_s / env_s)  # ticks/s of the env over ticks/s of the run
+        print(f"{r + 1:>6}  {n / run_s:>30.0f} ticks/s  {n / env_s:>14.0f} ticks/s  "
+              f"{ratios[-1]:>7.3f}")
+    env.close()
+    print(f"median env/run {statistics.median(ratios):.3f} (aim >= 0.9); same episode.csv: "
+          f"{'yes' if same else 'NO'}")
+
+
+if __name__ == "__main__":
+    main()
