@@ -2,7 +2,8 @@
 
 Movement: the motor primitives initiate axis components; at the tick the agent moves one cell in
 the composed direction (8 directions). A diagonal move needs both side cells free (a body cannot
-cut a corner); otherwise it slides along a free axis. Each axis primitive's Result is 1 when the
+cut a corner: ``GridWorld.can_step``); otherwise it slides along a free axis. Playing is the
+paper's: the agent on the toy's cell; the toy then hops to a random cell it can step to. Each axis primitive's Result is 1 when the
 agent moved along its axis, 0 when that axis was blocked.
 """
 
@@ -155,7 +156,7 @@ class GridBody:
         x, y = self.cell
         free = self.world.passable
         step = (0, 0)
-        if free((x + dx, y + dy)) and (dx == 0 or dy == 0 or (free((x + dx, y)) and free((x, y + dy)))):
+        if self.world.can_step(self.cell, (dx, dy)):
             step = (dx, dy)
         elif dx and dy:
             step = (dx, 0) if free((x + dx, y)) else (0, dy) if free((x, y + dy)) else (0, 0)
@@ -171,7 +172,7 @@ class GridBody:
         return True
 
     def _hop_toy(self) -> None:
-        options = self.world.free_neighbours[self.toy]
+        options = self.world.steps_from[self.toy]
         if options:
             self.toy = options[self.rng.randrange(len(options))]
 

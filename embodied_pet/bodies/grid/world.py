@@ -4,6 +4,13 @@ Coordinates are cells ``(x, y)``, x to the right and y up; the outer wall surrou
 ``[0, width) x [0, height)``. Smell follows the path distance around walls (8-connected: air
 passes a corner between two walls, which a body cannot do), 0.5 next to a source and falling by
 ``smell_decay`` per cell, always in [0, 0.5].
+
+Bodies (the pet and the toy) move by one rule, :meth:`GridWorld.can_step`: to a free
+8-neighbour, a diagonal only when both side cells are free (a body cannot cut a corner).
+The toy hops only to cells it can step to, so the pet, standing where the toy was, can always
+follow it in one move. A toy that hopped diagonally past a food bowl's corner (where smell
+passes but a body cannot) used to send the pet into a blocked diagonal and a detour that never
+ended (grid seed 4 played 0.14 of its play-active ticks, with one 1400-tick stretch of none).
 """
 
 from __future__ import annotations
@@ -91,9 +98,10 @@ class GridWorld:
         self.smell_table = np.where(d <= 1, 0.5, 0.5 * lay.smell_decay ** np.maximum(d - 1, 0))
         self._toy_cache: dict[Cell, np.ndarray] = {}
         self._direction_cache: dict[tuple[int, Cell], Cell] = {}
-        self.free_neighbours: dict[Cell, tuple[Cell, ...]] = {
+        # the cells a body can step to from each cell (where the toy can hop)
+        self.steps_from: dict[Cell, tuple[Cell, ...]] = {
             (x, y): tuple((x + dx, y + dy) for dx, dy in NEIGHBOURS
-                          if self.passable((x + dx, y + dy)))
+                          if self.can_step((x, y), (dx, dy)))
             for x in range(lay.width) for y in range(lay.height)
         }
         self.food_adjacent = frozenset(
@@ -103,6 +111,17 @@ class GridWorld:
         """Whether the agent may stand on ``cell``."""
         x, y = cell
         return 0 <= x < self.layout.width and 0 <= y < self.layout.height and bool(self.free[x, y])
+
+    def can_step(self, cell: Cell, offset: Cell) -> bool:
+        """Whether a body on ``cell`` can move by ``offset`` (one of NEIGHBOURS) in one step.
+
+        The target must be free; a diagonal also needs both side cells free (no corner cutting).
+        """
+        (x, y), (dx, dy) = cell, offset
+        free = self.passable
+        if not free((x + dx, y + dy)):
+            return False
+        return dx == 0 or dy == 0 or (free((x + dx, y)) and free((x, y + dy)))
 
     def distances(self, sources: Iterable[Cell]) -> np.ndarray:
         """Path distance (in cells, 8-connected around walls) from the nearest source to each cell."""
