@@ -9,6 +9,8 @@
     yaw, and velocity actuators on them take the forward speed (m/s) and the yaw rate (rad/s).
   -->
   <compiler angle="radian" autolimits="true"/>
+  <!-- the velocity actuators' damping is integrated implicitly -->
+  <option integrator="implicitfast"/>
 
   <default>
     <default class="pet">
@@ -40,11 +42,11 @@
       <camera name="follow" mode="trackcom" pos="-0.8 -0.8 0.7"
         xyaxes="0.707 -0.707 0 0.372 0.372 0.851"/>
 
-      <geom name="chassis_visual" class="visual" type="cylinder" size="0.1 0.03" pos="0 0 0.005"/>
+      <geom name="chassis_visual" class="visual" type="cylinder" size="0.1 0.025" pos="0 0 0.01"/>
       <geom name="lid_visual" class="visual" type="cylinder" size="0.085 0.004" pos="0 0 0.037"
         rgba="1 0.85 0.55 1"/>
-      <geom name="bumper_visual" class="visual" type="box" size="0.012 0.075 0.018" pos="0.105 0 0"
-        rgba="0.2 0.2 0.25 1"/>
+      <geom name="bumper_visual" class="visual" type="box" size="0.012 0.075 0.0165"
+        pos="0.105 0 0.0015" rgba="0.2 0.2 0.25 1"/>
       <geom name="caster_visual" class="visual" type="sphere" size="0.02" pos="-0.075 0 -0.02"
         rgba="0.7 0.7 0.7 1"/>
       <geom name="nose_visual" class="visual" type="sphere" size="0.012" pos="0.125 0 0.03"
@@ -54,8 +56,8 @@
       <geom name="eye_right_visual" class="visual" type="sphere" size="0.01" pos="0.075 -0.04 0.04"
         rgba="0.05 0.05 0.05 1"/>
 
-      <geom name="chassis" class="collision" type="cylinder" size="0.1 0.03" pos="0 0 0.005"/>
-      <geom name="bumper" class="collision" type="box" size="0.012 0.075 0.018" pos="0.105 0 0"/>
+      <geom name="chassis" class="collision" type="cylinder" size="0.1 0.025" pos="0 0 0.01"/>
+      <geom name="bumper" class="collision" type="box" size="0.012 0.075 0.0165" pos="0.105 0 0.0015"/>
       <geom name="caster" class="collision" type="sphere" size="0.02" pos="-0.075 0 -0.02"
         friction="0.01 0.001 0.0001" priority="1"/>
 
@@ -64,7 +66,7 @@
       <site name="nose_left" pos="0.09 0.05 0.03" size="0.006"/>
       <site name="nose_right" pos="0.09 -0.05 0.03" size="0.006"/>
       <site name="nose_tip" pos="0.13 0 0.03" size="0.006"/>
-      <site name="bumper" type="box" size="0.016 0.079 0.022" pos="0.105 0 0"/>
+      <site name="bumper" type="box" size="0.016 0.079 0.0205" pos="0.105 0 0.0015"/>
 
       <body name="left_wheel" pos="0 0.11 0">
         <joint name="left_wheel" axis="0 1 0"/>
@@ -113,4 +115,9 @@
     <framepos name="nose_tip_pos" objtype="site" objname="nose_tip"/>
     <touch name="bumper_touch" site="bumper"/>
   </sensor>
+
+  <keyframe>
+    <!-- at rest on the floor at the origin, facing +x (the scene pads the room's ball) -->
+    <key name="home" qpos="0 0 0.04 1 0 0 0 0 0" ctrl="0 0"/>
+  </keyframe>
 </mujoco>

@@ -1,7 +1,7 @@
 <mujoco model="room">
   <!--
-    The default room: 4 m x 4 m centred at the origin, walls 0.25 m high, two food docks in the
-    lower half (y < 0) and a light ball. Docks are flat, non-colliding pads: the pet drives onto
+    The default room: 4 m x 4 m centred at the origin, walls 0.25 m high with a sloped skirting at
+    their foot, two food docks in the lower half (y < 0) and a light ball. Docks are flat, non-colliding pads: the pet drives onto
     them; the site `dock_N_zone` (radius 0.3 m) is the charging zone. Room size, docks, ball and
     interior obstacles are changed in code (embodied_pet/bodies/mujoco/models.py).
   -->
@@ -13,6 +13,9 @@
       <site group="4"/>
       <default class="wall">
         <geom type="box" rgba="0.55 0.5 0.45 1" friction="0.6 0.005 0.0001"/>
+      </default>
+      <default class="skirting">
+        <geom type="box" rgba="0.62 0.57 0.5 1" friction="0.6 0.005 0.0001"/>
       </default>
       <default class="dock_pad">
         <geom type="cylinder" contype="0" conaffinity="0" density="0" rgba="0.25 0.7 0.35 1"/>
@@ -38,6 +41,16 @@
     <geom name="wall_south" class="wall" pos="0 -2.025 0.125" size="2.05 0.025 0.125"/>
     <geom name="wall_east" class="wall" pos="2.025 0 0.125" size="0.025 2.05 0.125"/>
     <geom name="wall_west" class="wall" pos="-2.025 0 0.125" size="0.025 2.05 0.125"/>
+    <!-- the skirting: the floor rises 2 cm over the last 19 cm at each wall (a 6 degree slope),
+      so a ball never rests against a wall or in a corner (models/README.md) -->
+    <geom name="skirting_north" class="skirting" pos="0 1.9159 0.00110582" size="2 0.105723 0.01"
+      zaxis="0 -0.104528 0.994522"/>
+    <geom name="skirting_south" class="skirting" pos="0 -1.9159 0.00110582" size="2 0.105723 0.01"
+      zaxis="0 0.104528 0.994522"/>
+    <geom name="skirting_east" class="skirting" pos="1.9159 0 0.00110582" size="0.105723 2 0.01"
+      zaxis="-0.104528 0 0.994522"/>
+    <geom name="skirting_west" class="skirting" pos="-1.9159 0 0.00110582" size="0.105723 2 0.01"
+      zaxis="0.104528 0 0.994522"/>
 
     <body name="dock_0" pos="-1.3 -1.5 0" childclass="room">
       <geom name="dock_0_pad" class="dock_pad" size="0.3 0.002" pos="0 0 0.002"/>

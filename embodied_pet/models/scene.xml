@@ -6,8 +6,10 @@
   <include file="pet.xml"/>
   <include file="room.xml"/>
 
-  <option timestep="0.002" integrator="implicitfast">
-    <flag autoreset="disable"/>
+  <!-- 0.01 s steps: stable and warning-free (tests/bodies/mujoco/test_stability.py); bodies at
+    rest sleep (a docked pet, a resting ball); autoreset off: a diverged state raises -->
+  <option timestep="0.01">
+    <flag autoreset="disable" sleep="enable"/>
   </option>
 
   <visual>

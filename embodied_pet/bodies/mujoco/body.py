@@ -1,16 +1,23 @@
 """The embodied pet: binds Table I's primitives to a wheeled robot in MuJoCo.
 
-- p1/p7 (p9): the food (ball) odor sampled at the three nose sites, its mean and the direction
-  up its gradient; p2: the change of p1 over the last tick; p8: the heading from the chassis
-  orientation.
+- p1/p7 (p9): the food (ball) odor sampled at the three nose sites: p1 the mean reading, p7
+  (p9) the direction up the concentration's gradient (:mod:`odor`); p2: the change of p1 over
+  the last tick; p8: the heading from the chassis orientation.
 - p3..p6 initiate a world-axis component of the movement; at the tick the low-level controller
   (:class:`controller.Drive`, with its bumper back-off reflex) drives along the composed
   direction (a diagonal is one straight movement) for ``tick_seconds``. An axis's Result is 0
   when, while aligned with the direction, the pet made less than ``block_fraction`` of the
   progress the drive model predicts along that axis (contact, no progress); turning towards a
   new direction expects no progress, so a turn is never reported as blocked.
-- hunger = 1 - state of charge (:mod:`battery`); play falls 0.1 per tick touching the ball and
-  rises 0.05 per tick otherwise, the paper's rates.
+- Eating: the food odor is saturated at the nose (every nose site in a dock's charging zone).
+  Playing: the ball's odor is saturated at the nose (every nose site within ``ball_reach`` of
+  the ball: the pet is at the toy, as the grid pet is on the toy's cell) on a tick the pet
+  drives (it acts on the toy, as the grid pet's visit makes the toy hop). Both are decided by
+  the senses, never by the ball's coordinates. A tick without a movement is never playing: a
+  pet resting in a dock beside a resting ball would otherwise eat and play at once and keep
+  both needs at 0 (a deadlock: nothing ever triggers).
+- hunger = 1 - state of charge (:mod:`battery`); play falls 0.1 per playing tick and rises
+  0.05 per tick otherwise, the paper's rates.
 
 A tick without movement is one ``mj_step`` call of ``steps_per_tick`` steps; a moving tick runs
 the controller once per control period (``control_substeps`` physics steps).
@@ -41,10 +48,13 @@ from embodied_pet.skills.movement import PRIMITIVE_AXES as AXES
 from embodied_pet.skills.pet import PRIMITIVES
 
 _RESULTS = (Result(0), Result(1))
+_ROOM_SLACK = 0.02  # m a body may sink into a wall or the floor before it counts as gone through
+_ROOM_TOP = 1.0  # m above the floor: nothing in the room jumps higher
 
 
 class SimulationError(RuntimeError):
-    """The physics diverged or MuJoCo raised a warning; the run stops instead of resetting."""
+    """The physics diverged, MuJoCo raised a warning, or a body left the room or moved absurdly
+    fast; the run stops instead of going on with a broken state."""
 
 
 def _start_positions(spec: RoomSpec, rng: np.random.Generator) -> RoomSpec:
@@ -95,6 +105,7 @@ class MujocoBody:
         self._controls = steps // s.control_substeps
         self._resolve(m)
         self._docks = [tuple(p) for p in self.physics.dock_positions().tolist()]
+
         self.battery = Battery(s.battery)
         if own_start and spec.start_hunger is not None:  # a scenario's start state wins
             self.battery.soc = 1.0 - spec.start_hunger
@@ -120,9 +131,11 @@ class MujocoBody:
         s = self.settings
         self._pet_q = int(m.jnt_qposadr[m.joint("pet_root").id])
         self._ball_q = int(m.jnt_qposadr[m.joint("ball_root").id])
+        self._pet_v = int(m.jnt_dofadr[m.joint("pet_root").id])
+        self._ball_v = int(m.jnt_dofadr[m.joint("ball_root").id])
         self._warning_numbers = self._d.warning.number
         self.drive = Drive(s.controller, m, self._d, mujoco.mj_step, s.control_substeps,
-                           self._controls, s.aligned, self.physics.pet_ball_contact)
+                           self._controls, s.aligned, self._toy_at_nose)
 
     @classmethod
     def from_config(cls, cfg: dict[str, Any]) -> MujocoBody:
@@ -145,33 +158,56 @@ class MujocoBody:
         self._command = [0, 0]
         q = self._pet_q
         x0, y0 = self._d.qpos[q:q + 2].tolist()
-        if cx or cy:
+        driving = bool(cx or cy)
+        if driving:
             gain = 1.0 + s.drive_noise * float(self.rng.standard_normal()) if s.drive_noise else 1.0
-            work, travel, touched, (ex, ey), (mx, my) = self.drive.run(math.atan2(cy, cx), gain)
+            work, travel, (ex, ey), (mx, my), pressed = self.drive.run(
+                math.atan2(cy, cx), gain, self._toy >= odor.MAX_ODOR)
         else:
             work = travel = ex = ey = mx = my = 0.0
+            pressed = None
             self.drive.stop()
             self.drive.step(self._m, self._d, self.steps_per_tick)
-            touched = self.physics.pet_ball_contact()
         self._check_health()
         least = s.min_expected_progress / (1.4142135623730951 if cx and cy else 1.0)  # per axis
         for sym, (ax, ay) in AXES.items():
             if (ax and ax == cx) or (ay and ay == cy):
-                expected = ex * ax + ey * ay
-                blocked = expected > least and mx * ax + my * ay < s.block_fraction * expected
-                self._results[sym] = _RESULTS[not blocked]
+                self._results[sym] = _RESULTS[not self._blocked(
+                    (ax, ay), (ex, ey, mx, my), pressed, least)]
         x1, y1 = self._d.qpos[q:q + 2].tolist()
         previous = self._p1.value
         self._sense()
         docked = self._p1.value >= odor.MAX_ODOR
+        playing = driving and self._toy >= odor.MAX_ODOR
         self.drive_joules += self.battery.drive_energy(work, travel)
         self.battery.tick(work, travel, s.tick_seconds, docked)
-        self.needs["play"].change(s.play_per_playing_tick if touched else s.play_per_idle_tick)
+        self.needs["play"].change(s.play_per_playing_tick if playing else s.play_per_idle_tick)
         self._p2 = change_of(self._p1.value - previous, s.change_dead_band)
         moved = math.hypot(x1 - x0, y1 - y0) > 0.02
-        self.activity = ("playing" if touched else "eating" if docked
+        self.activity = ("playing" if playing else "eating" if docked
                          else "moving" if moved else "idle")
         self.tick_count += 1
+
+    def _blocked(self, axis: tuple[int, int], progress: tuple[float, float, float, float],
+                 pressed: tuple[float, float, float, float] | None, least: float) -> bool:
+        """An axis is blocked when, while aligned, the pet made less than ``block_fraction`` of
+        the progress the drive model predicts along it, or it ends the tick pressed against
+        something (the bumper touches) at less than that fraction of the predicted speed.
+
+        The second part catches a move that hits a wall halfway: the progress before the hit
+        hides the stall, and a pet in a corner pocket then never learns that its detour's side
+        is blocked too (it inched into the pocket, turned, and inched again, for good).
+        """
+        (ax, ay), (ex, ey, mx, my) = axis, progress
+        fraction = self.settings.block_fraction
+        expected = ex * ax + ey * ay
+        if expected > least and mx * ax + my * ay < fraction * expected:
+            return True
+        if pressed is None:
+            return False
+        expected = pressed[0] * ax + pressed[1] * ay
+        return (expected > least / self.settings.tick_seconds
+                and pressed[2] * ax + pressed[3] * ay < fraction * expected)
 
     # -- state for the runner ---------------------------------------------------------------
     def pose(self) -> tuple[float, float, float, float]:
@@ -212,27 +248,43 @@ class MujocoBody:
             self._command[1] = axis[1]
 
     def _sample(self, noses: list[list[float]], sources: list[tuple[float, float]],
-                reach: float) -> list[float]:
-        values = odor.odor(noses, sources, reach, self.settings.odor_length)
+                reach: float) -> tuple[list[float], list[float]]:
+        """(readings, concentrations) at the nose sites, both with the sensor noise.
+
+        The noise is on the concentrations (the direction comes from them); a reading of a
+        concentration at or above saturation stays saturated.
+        """
+        values = odor.concentration(noses, sources, reach, self.settings.odor_length)
+        top = odor.MAX_ODOR
         noise = self.settings.odor_noise
-        if noise:  # a saturated reading stays saturated
-            top = odor.MAX_ODOR
-            jitter = (noise * self.rng.standard_normal(len(values))).tolist()
-            values = [v if v >= top else min(top, max(0.0, v + e)) for v, e in zip(values, jitter)]
-        return values
+        if not noise:
+            return [min(top, v) for v in values], values
+        jitter = (noise * self.rng.standard_normal(len(values))).tolist()
+        sensed = [max(0.0, v + e) for v, e in zip(values, jitter)]
+        return [top if v >= top else min(top, n) for v, n in zip(values, sensed)], sensed
 
     def _sense(self) -> None:
         noses = self.physics.nose_positions().tolist()
         q = self._pet_q
         yaw = heading_of(*self._d.qpos[q + 3:q + 7].tolist())
         heading = (math.cos(yaw), math.sin(yaw))
-        food = self._sample(noses, self._docks, self.physics.dock_radius)
-        b = self._ball_q
-        ball = self._sample(noses, [tuple(self._d.qpos[b:b + 2].tolist())], self.settings.ball_reach)
-        self._p1 = Amplitude(min(odor.MAX_ODOR, sum(food) / len(food)))
-        self._p7 = Vector(*odor.direction(noses, food, heading))
-        self._p9 = Vector(*odor.direction(noses, ball, heading))
+        food, food_c = self._sample(noses, self._docks, self.physics.dock_radius)
+        ball, ball_c = self._sample(noses, [self._ball_xy()], self.settings.ball_reach)
+        self._p1 = Amplitude(sum(food) / len(food))
+        self._toy = sum(ball) / len(ball)  # the ball's odor at the nose: playing when saturated
+        self._p7 = Vector(*odor.direction(noses, food_c, heading))
+        self._p9 = Vector(*odor.direction(noses, ball_c, heading))
         self._p8 = Vector(*heading)
+
+    def _ball_xy(self) -> tuple[float, float]:
+        b = self._ball_q
+        return self._d.qpos[b], self._d.qpos[b + 1]
+
+    def _toy_at_nose(self) -> bool:
+        """Whether the ball's odor saturates every nose site now (the bumper reflex asks)."""
+        noses = self.physics.nose_positions().tolist()
+        return min(odor.odor(noses, [self._ball_xy()], self.settings.ball_reach,
+                             self.settings.odor_length)) >= odor.MAX_ODOR
 
     def _check_health(self) -> None:
         d = self._d
@@ -240,6 +292,21 @@ class MujocoBody:
             raise SimulationError(
                 f"MuJoCo warning {', '.join(self.physics.warnings())} at tick {self.tick_count} "
                 f"(sim time {self.time:.3f} s); the run stops rather than reset the state")
-        if not math.isfinite(sum(d.qpos.tolist()) + sum(d.qvel.tolist())):
+        qpos, qvel = d.qpos.tolist(), d.qvel.tolist()
+        if not math.isfinite(sum(qpos) + sum(qvel)):
             raise SimulationError(
                 f"non-finite physics state at tick {self.tick_count} (sim time {self.time:.3f} s)")
+        hx, hy = self.spec.size[0] / 2 + _ROOM_SLACK, self.spec.size[1] / 2 + _ROOM_SLACK
+        for what, q, v in (("ball", self._ball_q, self._ball_v), ("pet", self._pet_q, self._pet_v)):
+            speed = math.sqrt(qvel[v] ** 2 + qvel[v + 1] ** 2 + qvel[v + 2] ** 2)
+            if speed > self.settings.max_speed:
+                raise SimulationError(
+                    f"the {what} moves at {speed:.2f} m/s (above max_speed "
+                    f"{self.settings.max_speed:g} m/s) at tick {self.tick_count} "
+                    f"(sim time {self.time:.3f} s)")
+            x, y, z = qpos[q:q + 3]
+            if not (abs(x) <= hx and abs(y) <= hy and -_ROOM_SLACK <= z <= _ROOM_TOP):
+                raise SimulationError(
+                    f"the {what} left the room: at ({x:.3f}, {y:.3f}, {z:.3f}) m at tick "
+                    f"{self.tick_count} (sim time {self.time:.3f} s); the room is "
+                    f"{self.spec.size[0]:g} x {self.spec.size[1]:g} m")

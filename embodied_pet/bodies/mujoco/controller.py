@@ -11,7 +11,9 @@ wall (it turns slowly, if at all, and stalls when it drives on). When the bumper
 while the heading error exceeds ``backoff_error`` (a turn away from what was hit), the pet first
 reverses straight for ``backoff_time`` at ``backoff_speed``, then keeps backing off as it turns
 until the turn is done, as a bump-and-turn robot does. Aligned with the commanded direction it
-keeps pushing, so a blocked movement is still seen as blocked.
+keeps pushing, so a blocked movement is still seen as blocked. The reflex knows the toy: a touch
+while the ball's odor saturates the nose is the ball, which yields, so the pet turns with it
+instead of backing away from what it plays with.
 """
 
 from __future__ import annotations
@@ -34,6 +36,8 @@ class ControllerConfig:
         backoff_speed: reverse speed (m/s) while the bumper touches during a turn.
         backoff_error: heading error (rad) beyond which a touching bumper makes the pet back off.
         backoff_time: seconds the pet reverses straight when the reflex triggers, before turning.
+        play_speed: forward speed when aligned on a tick that starts with the toy at the nose,
+            m/s: the pet nudges the ball along instead of kicking it away.
     """
 
     cruise_speed: float = 0.5
@@ -43,12 +47,14 @@ class ControllerConfig:
     backoff_speed: float = 0.1
     backoff_error: float = math.radians(10.0)
     backoff_time: float = 0.3
+    play_speed: float = 0.25
 
     def __post_init__(self) -> None:
-        if self.cruise_speed <= 0 or self.max_turn_rate <= 0 or self.heading_gain <= 0:
+        if min(self.cruise_speed, self.play_speed, self.max_turn_rate, self.heading_gain) <= 0:
             raise ValueError(
-                f"mujoco.controller: cruise_speed ({self.cruise_speed}), max_turn_rate "
-                f"({self.max_turn_rate}) and heading_gain ({self.heading_gain}) must be > 0")
+                f"mujoco.controller: cruise_speed ({self.cruise_speed}), play_speed "
+                f"({self.play_speed}), max_turn_rate ({self.max_turn_rate}) and heading_gain "
+                f"({self.heading_gain}) must be > 0")
         if not 0 < self.turn_in_place <= math.pi:
             raise ValueError(
                 f"mujoco.controller.turn_in_place must be in (0, pi] rad, got {self.turn_in_place}")
@@ -65,7 +71,7 @@ def wrap(angle: float) -> float:
 
 
 def drive_command(cfg: ControllerConfig, heading: float, target: float | None,
-                  touching: bool = False) -> tuple[float, float]:
+                  touching: bool = False, cruise: float | None = None) -> tuple[float, float]:
     """(forward speed, yaw rate) that turn ``heading`` towards ``target`` (None: stop).
 
     Args:
@@ -73,6 +79,7 @@ def drive_command(cfg: ControllerConfig, heading: float, target: float | None,
         heading: the chassis heading, rad.
         target: the commanded world direction, rad; None stops the drive.
         touching: whether the bumper touches something (the back-off reflex).
+        cruise: the forward speed when aligned; ``cfg.cruise_speed`` when None.
     """
     if target is None:
         return 0.0, 0.0
@@ -89,7 +96,8 @@ def drive_command(cfg: ControllerConfig, heading: float, target: float | None,
         return -cfg.backoff_speed, turn
     if off >= cfg.turn_in_place:
         return 0.0, turn
-    return cfg.cruise_speed * math.cos(off * (math.pi / 2) / cfg.turn_in_place), turn
+    speed = cfg.cruise_speed if cruise is None else cruise
+    return speed * math.cos(off * (math.pi / 2) / cfg.turn_in_place), turn
 
 
 class DriveResult(NamedTuple):
@@ -98,16 +106,19 @@ class DriveResult(NamedTuple):
     Attributes:
         work: the motors' positive mechanical work, J.
         travel: the distance the wheel rims rolled (mean of both wheels), m.
-        touched_ball: whether the pet touched the ball during the tick.
         expected: (x, y) progress, m, the drive model predicts while aligned with the target.
         actual: (x, y) progress, m, the pet made over the same control periods.
+        pressed: when the tick ends aligned with the bumper touching something, the (x, y)
+            velocity the drive model predicts and the pet's actual (x, y) velocity, m/s: a pet
+            that drove into a wall in the middle of the tick ends it stalled there; None
+            otherwise.
     """
 
     work: float
     travel: float
-    touched_ball: bool
     expected: tuple[float, float]
     actual: tuple[float, float]
+    pressed: tuple[float, float, float, float] | None = None
 
 
 class Drive:
@@ -129,27 +140,24 @@ class Drive:
         substeps: physics steps per control period.
         periods: control periods per tick.
         aligned: heading error (rad) within which progress is expected.
-        ball_contact: returns whether the pet touches the ball now (called only when it is near).
+        toy_at_nose: returns whether the toy's odor saturates the nose now (asked on a bump).
     """
 
     def __init__(self, cfg: ControllerConfig, model: Any, data: Any,
                  step: Callable[[Any, Any, int], None], substeps: int, periods: int,
-                 aligned: float, ball_contact: Callable[[], bool]) -> None:
+                 aligned: float, toy_at_nose: Callable[[], bool]) -> None:
         m = model
         self.cfg, self.model, self.data, self.step = cfg, model, data, step
-        self.substeps, self.periods, self.ball_contact = substeps, periods, ball_contact
+        self.substeps, self.periods, self.toy_at_nose = substeps, periods, toy_at_nose
         self.dt = substeps * float(m.opt.timestep)
         root = m.joint("pet_root")
         self._q, self._v = int(m.jnt_qposadr[root.id]), int(m.jnt_dofadr[root.id])
-        self._ball = int(m.jnt_qposadr[m.joint("ball_root").id])
         self._wheels = [int(m.jnt_dofadr[m.joint(n).id]) for n in ("left_wheel", "right_wheel")]
         self._rim = float(m.geom_size[m.geom("left_wheel").id][0]) / 2.0
         self._act = [int(m.actuator(n).id) for n in ("forward", "turn")]
         self._accel = float(m.actuator_forcerange[self._act[0], 1]
                             / m.body_subtreemass[m.body("pet").id])
         self._touch = int(m.sensor_adr[m.sensor("bumper_touch").id])
-        ball_radius = float(m.geom_size[m.geom("ball").id][0])
-        self._near2 = (0.25 + ball_radius) ** 2  # the pet reaches no further from its frame
         self._cos_aligned = math.cos(aligned)
         self._cos_backoff = math.cos(cfg.backoff_error)
         self._reverse_periods = round(cfg.backoff_time / self.dt)
@@ -161,19 +169,21 @@ class Drive:
         ctrl = self.data.ctrl
         ctrl[self._act[0]] = ctrl[self._act[1]] = 0.0
 
-    def run(self, target: float, gain: float = 1.0) -> DriveResult:
+    def run(self, target: float, gain: float = 1.0, playing: bool = False) -> DriveResult:
         """Drive towards the world direction ``target`` (rad) for one tick.
 
         Args:
             target: the commanded direction.
             gain: a factor on the forward speed (the drive noise).
+            playing: the toy is at the nose: drive at ``play_speed``.
         """
         cfg, d, m, step, n = self.cfg, self.data, self.model, self.step, self.substeps
         qpos, qvel, ctrl, sensordata = d.qpos, d.qvel, d.ctrl, d.sensordata
         force, velocity = d.actuator_force, d.actuator_velocity
-        q, b, touch, (wl, wr), (af, at) = self._q, self._ball, self._touch, self._wheels, self._act
-        aligned, backoff_cos, near2 = self._cos_aligned, self._cos_backoff, self._near2
+        q, touch, (wl, wr), (af, at) = self._q, self._touch, self._wheels, self._act
+        aligned, backoff_cos = self._cos_aligned, self._cos_backoff
         ux, uy = math.cos(target), math.sin(target)
+        cruise = cfg.play_speed if playing else cfg.cruise_speed
         backing, reverse = self.backing, self.reverse
         qp = qpos.tolist()
         vx, vy = qvel[self._v:self._v + 2].tolist()
@@ -181,7 +191,7 @@ class Drive:
         speed = vx * math.cos(yaw) + vy * math.sin(yaw)  # the drive model's forward speed
         dv = self._accel * self.dt
         work = rolled = ex = ey = mx = my = lx = ly = 0.0
-        touched = was_aligned = False
+        was_aligned = False
         for _ in range(self.periods):
             px, py = qp[q], qp[q + 1]
             if was_aligned:
@@ -194,11 +204,11 @@ class Drive:
                 reverse -= 1
                 forward, turn = -cfg.backoff_speed, 0.0
             else:  # then back off while turning, until the turn is done
-                bumped = c < backoff_cos and sensordata[touch] > 0.0
+                bumped = c < backoff_cos and sensordata[touch] > 0.0 and not self.toy_at_nose()
                 if bumped and not backing:
                     reverse = self._reverse_periods
                 backing = c < backoff_cos and (backing or bumped)
-                forward, turn = drive_command(cfg, yaw, target, backing)
+                forward, turn = drive_command(cfg, yaw, target, backing, cruise)
             forward *= gain
             ctrl[af] = forward
             ctrl[at] = turn
@@ -212,20 +222,22 @@ class Drive:
             qv = qvel.tolist()
             rolled += abs(qv[wl]) + abs(qv[wr])
             qp = qpos.tolist()
-            if not touched and (qp[b] - px) ** 2 + (qp[b + 1] - py) ** 2 < near2:
-                touched = self.ball_contact()
             was_aligned = c > aligned
             if was_aligned:
                 ex += speed * cos_yaw
                 ey += speed * sin_yaw
                 lx, ly = px, py
+        pressed = None
         if was_aligned:
             mx += qp[q] - lx
             my += qp[q + 1] - ly
+            if sensordata[touch] > 0.0:
+                vx, vy = qvel[self._v:self._v + 2].tolist()
+                pressed = (speed * cos_yaw, speed * sin_yaw, vx, vy)
         self.backing, self.reverse = backing, reverse
         dt = self.dt
-        return DriveResult(work * dt, rolled * self._rim * dt, touched, (ex * dt, ey * dt),
-                           (mx, my))
+        return DriveResult(work * dt, rolled * self._rim * dt, (ex * dt, ey * dt), (mx, my),
+                           pressed)
 
 
 def heading_of(w: float, x: float, y: float, z: float) -> float:

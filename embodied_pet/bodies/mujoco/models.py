@@ -27,6 +27,8 @@ from embodied_pet.bodies.mujoco.rooms import (  # noqa: F401  (re-exported: the 
     room_variant,
 )
 
+from embodied_pet.bodies.mujoco.skirting import Ramp, obstacle_hull, room_ramps
+
 MODELS_ENV = "EMBODIED_PET_MODELS"
 """Environment variable that, when set, names a folder to use instead of the packaged models."""
 
@@ -107,6 +109,14 @@ def _overview_pose(size: tuple[float, float], fovy_deg: float,
     return -hi * look, np.concatenate([x_axis, y_axis])
 
 
+def _place_ramp(root: mjcf.RootElement, name: str, ramp: Ramp) -> None:
+    """Poses the skirting geom ``name`` (class ``skirting``), adding it when the XML has none."""
+    geom = root.find("geom", name)
+    if geom is None:
+        geom = root.worldbody.add("geom", name=name, dclass="skirting")
+    geom.pos, geom.size, geom.zaxis = list(ramp.pos), list(ramp.size), list(ramp.zaxis)
+
+
 def build_scene(spec: RoomSpec | None = None) -> mjcf.RootElement:
     """Loads scene.xml and adapts it to `spec`.
 
@@ -135,6 +145,8 @@ def build_scene(spec: RoomSpec | None = None) -> mjcf.RootElement:
     for name, (pos, size) in walls.items():
         wall = root.find("geom", name)
         wall.pos, wall.size = list(pos), list(size)
+    for side, ramp in room_ramps((hx, hy)).items():
+        _place_ramp(root, f"skirting_{side}", ramp)
 
     template = root.find("body", "dock_0")
     index = 0
@@ -154,6 +166,10 @@ def build_scene(spec: RoomSpec | None = None) -> mjcf.RootElement:
             "geom", name=f"obstacle_{i}", dclass="wall", type="box",
             pos=[cx, cy, obstacle.height / 2], size=[ox, oy, obstacle.height / 2],
             rgba=[0.45, 0.4, 0.55, 1.0])
+        root.asset.add("mesh", name=f"obstacle_{i}_skirting",
+                       vertex=obstacle_hull(obstacle.half_size))
+        root.worldbody.add("geom", name=f"obstacle_{i}_skirting", dclass="skirting", type="mesh",
+                           mesh=f"obstacle_{i}_skirting", pos=[cx, cy, 0.0])
 
     root.find("body", "ball").pos = [spec.ball[0], spec.ball[1], BALL_RADIUS]
     x, y, heading = spec.pet_start

@@ -1,9 +1,14 @@
-"""The odor field of the embodied pet: a scalar per source kind in [0, 0.5], sampled at the nose.
+"""The odor field of the embodied pet: a scalar per source kind, sampled at the nose.
 
-A source (a dock, the ball) smells 0.5 within its ``reach`` and falls off exponentially with
-length scale ``length`` outside it; a kind's field is its strongest source. The pet learns a
-direction only from the samples at its nose sites (a least-squares plane through them), never
-from the source's coordinates.
+A source (a dock, the ball) is a point source: its concentration falls exponentially with the
+distance, by 1/e per ``length``, and is 0.5 at ``reach`` from the source (:func:`concentration`;
+a kind's field is its nearest source). A nose site's *reading* saturates at 0.5, the paper's
+Amplitude range (:func:`odor`): it is 0.5 anywhere within ``reach``. The pet learns a direction
+only from the concentrations at its nose sites (a least-squares plane through them), never from
+the source's coordinates: the sites are compared with each other (as two nostrils are), which
+does not saturate, so the direction stays informative at the source. With saturated readings it
+would be flat within ``reach``: at the ball (reach 0.2 m, the nose 7-12 cm from its centre at
+contact) half the directions fell back to the pet's heading and the rest were off by ~44 deg.
 
 The functions work on short sequences of (x, y) pairs (three nose sites, a few sources) in plain
 Python: at this size that is several times cheaper than numpy, and they run every tick.
@@ -19,14 +24,20 @@ MAX_ODOR = 0.5
 Point = Sequence[float]
 
 
-def odor(points: Iterable[Point], sources: Sequence[Point], reach: float,
-         length: float) -> list[float]:
-    """Field values at ``points`` for ``sources``: 0.5 within ``reach``, then decaying."""
+def concentration(points: Iterable[Point], sources: Sequence[Point], reach: float,
+                  length: float) -> list[float]:
+    """Concentrations at ``points``: 0.5 at ``reach`` from the nearest source, e-fold per ``length``."""
     out = []
     for px, py in points:
         d = min(math.hypot(px - sx, py - sy) for sx, sy in sources)
-        out.append(MAX_ODOR if d <= reach else MAX_ODOR * math.exp((reach - d) / length))
+        out.append(MAX_ODOR * math.exp((reach - d) / length))
     return out
+
+
+def odor(points: Iterable[Point], sources: Sequence[Point], reach: float,
+         length: float) -> list[float]:
+    """Readings at ``points`` for ``sources``: the concentration saturated at 0.5 (within ``reach``)."""
+    return [min(MAX_ODOR, c) for c in concentration(points, sources, reach, length)]
 
 
 def gradient(points: Sequence[Point], values: Sequence[float]) -> tuple[float, float]:
@@ -55,7 +66,7 @@ def gradient(points: Sequence[Point], values: Sequence[float]) -> tuple[float, f
 
 def direction(points: Sequence[Point], values: Sequence[float],
               fallback: Point) -> tuple[float, float]:
-    """Unit vector up the gradient; ``fallback`` where the field is flat (saturated or far)."""
+    """Unit vector up the gradient; ``fallback`` where the field is flat."""
     gx, gy = gradient(points, values)
     n = math.hypot(gx, gy)
     if n < 1e-9:

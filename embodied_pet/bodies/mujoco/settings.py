@@ -29,8 +29,9 @@ class MujocoSettings:
             (the variant's own when it has obstacles, as in the blocked-path scenario).
         tick_seconds: simulated time per agent tick; at cruise speed one tick moves one grid
             cell (0.25 m), so grid and MuJoCo rates compare.
-        control_substeps: physics steps between two runs of the drive controller (10: 50 Hz;
-            the wheel-speed servo is MuJoCo's velocity actuator, at the physics rate).
+        control_substeps: physics steps between two runs of the drive controller (2: 50 Hz at
+            the 0.01 s timestep; the wheel-speed servo is MuJoCo's velocity actuator, at the
+            physics rate).
         odor_length: length scale (m) over which an odor falls by 1/e outside its source's reach.
         ball_reach: distance from the ball's centre within which its odor is 0.5.
         odor_noise: standard deviation of the noise on each odor sample.
@@ -42,12 +43,16 @@ class MujocoSettings:
             cannot be blocked (each axis of a diagonal: this over sqrt 2).
         aligned: heading error (rad) below which the drive is expected to make progress.
         initial_play, play_per_idle_tick, play_per_playing_tick: the play need's start and rates.
+        max_speed: a safety net, m/s: the ball or the pet moving faster than this ends the run
+            with a SimulationError, as a MuJoCo warning does (the pet drives at <= 0.6 m/s and
+            its pushes send the ball off at ~1 m/s; a contact that goes wrong can fling the ball
+            away with no MuJoCo warning at all).
     """
 
     room: str = "default"
     start: str = "auto"
     tick_seconds: float = 0.5
-    control_substeps: int = 10
+    control_substeps: int = 2
     odor_length: float = 1.0
     ball_reach: float = 0.2
     odor_noise: float = 2e-4
@@ -59,13 +64,15 @@ class MujocoSettings:
     initial_play: float = 0.0
     play_per_idle_tick: float = 0.05
     play_per_playing_tick: float = -0.1
+    max_speed: float = 5.0
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     battery: BatteryConfig = field(default_factory=BatteryConfig)
 
     def __post_init__(self) -> None:
         check_one_of("mujoco.room", self.room, ROOMS)
         check_one_of("mujoco.start", self.start, STARTS)
-        positive = ("tick_seconds", "odor_length", "ball_reach", "block_fraction", "aligned")
+        positive = ("tick_seconds", "odor_length", "ball_reach", "block_fraction", "aligned",
+                    "max_speed")
         for name in positive:
             v = getattr(self, name)
             if not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:

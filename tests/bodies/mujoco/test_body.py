@@ -118,7 +118,7 @@ def test_p7_comes_from_the_sampled_field_not_from_the_docks(
     def northward(points, sources, reach, length):
         return [0.25 + 0.1 * float(p[1]) for p in points]
 
-    monkeypatch.setattr(odor, "odor", northward)
+    monkeypatch.setattr(odor, "concentration", northward)
     _place(body, 0.5, -1.0, 0.7)  # the docks lie south, the field rises to the north
     assert _angle(body.primitives["p7"].read(), 0.0, 1.0) < 5.0
 

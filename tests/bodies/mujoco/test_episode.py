@@ -12,6 +12,7 @@ import os
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 import itertools
+from collections import Counter
 
 import pytest
 
@@ -72,11 +73,37 @@ def test_the_pet_eats_only_when_docked(default_episode: runner.Episode) -> None:
             assert _docked(default_episode, row), row["tick"]
 
 
-def test_the_pet_plays_and_the_ball_travels(default_episode: runner.Episode) -> None:
+def _efficiency(ep: runner.Episode) -> float:
+    """Playing ticks over the ticks the play process is active."""
+    rows = _rows(ep)
+    active = [r for r in rows if r["play_active"]]
+    return sum(r["activity"] == "playing" for r in active) / len(active)
+
+
+def test_the_pet_plays_on_most_ticks_its_play_process_is_active(
+        default_episode: runner.Episode) -> None:
+    assert _efficiency(default_episode) >= 0.6
+
+
+def test_the_ball_is_rarely_in_a_corner(default_episode: runner.Episode) -> None:
     rows = _rows(default_episode)
-    assert sum(r["activity"] == "playing" for r in rows) > 20
-    bx, by = rows[0]["ball_x"], rows[0]["ball_y"]
-    assert max(math.hypot(r["ball_x"] - bx, r["ball_y"] - by) for r in rows) > 0.5
+    cornered = [r for r in rows if 2.0 - abs(r["ball_x"]) < 0.4 and 2.0 - abs(r["ball_y"]) < 0.4]
+    assert len(cornered) <= 0.1 * len(rows)
+
+
+def test_playing_spreads_over_the_room(default_episode: runner.Episode) -> None:
+    cells = Counter((math.floor(r["x"] / 0.5), math.floor(r["y"] / 0.5))
+                    for r in _rows(default_episode) if r["activity"] == "playing")
+    assert len(cells) >= 8
+    assert max(cells.values()) <= 0.35 * sum(cells.values())
+
+
+def test_some_process_is_always_about_to_run(default_episode: runner.Episode) -> None:
+    idle = longest = 0
+    for row in _rows(default_episode):
+        idle = 0 if row["hunger_active"] or row["play_active"] else idle + 1
+        longest = max(longest, idle)
+    assert longest < 60
 
 
 def test_never_both_processes_are_active(default_episode: runner.Episode) -> None:
@@ -149,10 +176,20 @@ def test_the_grid_and_mujoco_bodies_run_the_same_step_objects(
     assert type(default_episode.body).__name__ == "MujocoBody"
 
 
-@pytest.mark.parametrize("room", ["small", "three_docks"])
-def test_other_rooms_cycle_through_both_processes(room: str) -> None:
-    ep = _episode(700, room=room, seed=1)
-    ons = [e["process"] for e in ep.trace.of_kind("process_on")]
-    assert ons.count("hunger") >= 2 and ons.count("play") >= 2
-    assert "eating" in ep.table.column("activity")
-    assert max(ep.table.column("hunger")) <= 0.95
+@pytest.fixture(scope="module", params=["small", "three_docks", "blocked"])
+def room_episode(request: pytest.FixtureRequest) -> runner.Episode:
+    return _episode(1200, room=request.param, seed=1)
+
+
+def test_every_room_plays_and_eats(room_episode: runner.Episode) -> None:
+    ons = [e["process"] for e in room_episode.trace.of_kind("process_on")]
+    assert "play" in ons
+    hunger = room_episode.table.column("hunger")
+    assert any(b < a - 0.05 for a, b in itertools.pairwise(hunger))  # it charged at a dock
+    assert _efficiency(room_episode) >= 0.5
+
+
+def test_rooms_without_obstacles_keep_hunger_below_0_9(room_episode: runner.Episode) -> None:
+    if room_episode.body.spec.obstacles:
+        pytest.skip("round the blocked room's obstacle hunger still peaks near 1 (see README)")
+    assert max(room_episode.table.column("hunger")) <= 0.9

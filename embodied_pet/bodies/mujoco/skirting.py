@@ -1,0 +1,111 @@
+"""The skirting: a gentle slope along the foot of every wall and obstacle that rolls the ball back.
+
+In a plain box room a corner traps the ball for good: every push into a corner's quadrant drives
+it deeper, and the pet (0.27 m wide) cannot get behind a ball 8 cm from two walls. A real room's
+coved skirting fixes that physically: along the foot of each wall the floor rises by
+``SKIRTING_HEIGHT`` over ``skirting_width()``, so a ball that comes to rest against a wall or in
+a corner does not rest at all: it rolls back into the room.
+
+The numbers follow from the ball and the pet (``models/README.md`` has the derivation):
+
+- The slope must beat the ball's rolling resistance or the ball would rest on it: a ball of
+  radius r with rolling friction mu_r starts to roll down a slope steeper than atan(mu_r / r)
+  (4.3 deg for the ball in ``room.xml``). ``SKIRTING_SLOPE`` = 6 deg rolls it from anywhere.
+- The height must stay under the pet's ground clearance (its shell's lower edge is 2.5 cm above
+  the floor), so the pet's shell passes over the skirting and meets the wall itself; only a wheel
+  running along a wall rides on the slope (a tilt of ~3 deg).
+- The gentler the slope at a fixed height, the higher a ball against the wall sits on it (its
+  contact lies r(1 - sin slope) from the wall) and the faster it rolls back: at 6 deg and 2 cm a
+  ball at rest against a wall rolls back out at ~0.4 m/s.
+
+Pure geometry, no engine: ``models.build_scene`` turns each ramp into a box geom (class
+``skirting``) whose top face is the slope; the rest of the box lies inside the wall or under the
+floor, where nothing can touch it.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+SKIRTING_HEIGHT = 0.02
+"""Height of the slope at the wall, m."""
+SKIRTING_SLOPE = math.radians(6.0)
+"""Angle of the slope, rad."""
+SKIRTING_THICKNESS = 0.02
+"""Thickness of the box that carries the slope, m (it only needs to be a solid)."""
+_INSIDE = 0.02  # m the slope continues into the wall, so no seam is left at its foot
+
+
+def skirting_width() -> float:
+    """Horizontal width of the slope from the wall to its foot, m."""
+    return SKIRTING_HEIGHT / math.tan(SKIRTING_SLOPE)
+
+
+class Ramp(NamedTuple):
+    """A box geom whose top face is a stretch of skirting.
+
+    Attributes:
+        pos: centre of the box, m.
+        size: half extents (MJCF ``size``), m.
+        zaxis: the box's z axis, the slope's upward normal.
+    """
+
+    pos: tuple[float, float, float]
+    size: tuple[float, float, float]
+    zaxis: tuple[float, float, float]
+
+
+def ramp(foot: tuple[float, float], normal: tuple[int, int], length: float) -> Ramp:
+    """The skirting along a straight, axis-aligned wall face.
+
+    Args:
+        foot: the middle of the face's bottom edge (x, y), m.
+        normal: the face's outward normal, a unit world axis such as (0, -1).
+        length: the length of the face, m.
+    """
+    nx, ny = normal
+    slope, height, t = SKIRTING_SLOPE, SKIRTING_HEIGHT, SKIRTING_THICKNESS / 2
+    width = skirting_width()
+    s, c = math.sin(slope), math.cos(slope)
+    along = (width - _INSIDE) / 2  # the middle of the slope from u = -inside to u = width
+    rise = (height + _INSIDE * math.tan(slope)) / 2
+    pos = (foot[0] + nx * along - t * nx * s, foot[1] + ny * along - t * ny * s, rise - t * c)
+    half_slant = (width + _INSIDE) / (2 * c)
+    size = (length / 2, half_slant, t) if ny else (half_slant, length / 2, t)
+    return Ramp(pos, size, (nx * s, ny * s, c))
+
+
+def room_ramps(half: tuple[float, float]) -> dict[str, Ramp]:
+    """The skirting of the four walls of a room with half extents ``half``, by wall name."""
+    hx, hy = half
+    return {"north": ramp((0.0, hy), (0, -1), 2 * hx), "south": ramp((0.0, -hy), (0, 1), 2 * hx),
+            "east": ramp((hx, 0.0), (-1, 0), 2 * hy), "west": ramp((-hx, 0.0), (1, 0), 2 * hy)}
+
+
+def obstacle_hull(half: tuple[float, float], arc_points: int = 5) -> list[float]:
+    """Vertices (flat x, y, z list, in the obstacle's frame) of the skirting round an obstacle box.
+
+    Round a convex box the skirting is convex too: the slope is ``height - tan(slope) * distance``
+    from the box, a concave function whose region below is convex. So it is one convex mesh,
+    the hull of the box's footprint raised to the skirting's height and the footprint's outline
+    offset by the slope's width at floor level (quarter circles round the corners, where the
+    slope turns as a cone); MuJoCo collides a mesh as its convex hull, which is this shape.
+    Boxes along each face would leave a step of the skirting's height at every corner, where the
+    pet's caster caught and the pet could no longer turn.
+
+    Args:
+        half: the box's half extents (x, y), m.
+        arc_points: points on each corner's quarter circle.
+    """
+    ox, oy = half
+    width, depth = skirting_width(), SKIRTING_THICKNESS
+    out: list[float] = []
+    for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1)):
+        cx, cy = sx * ox, sy * oy
+        out += [cx, cy, SKIRTING_HEIGHT, cx, cy, -depth]
+        start = math.atan2(sy, sx) - math.pi / 4
+        for k in range(arc_points):
+            a = start + (math.pi / 2) * k / (arc_points - 1)
+            out += [cx + width * math.cos(a), cy + width * math.sin(a), 0.0]
+    return out
