@@ -1,4 +1,6 @@
-"""Benchmark: a MuJoCo episode's wall time against the raw physics it steps (aim: ratio <= 1.15).
+"""Benchmark: a MuJoCo episode's speed against the raw physics it steps, and against raw physics
+on the model as it was before issue #7 (aim: the episode simulates >= 2x the seconds per wall
+second that raw ``mj_step`` did on the old model).
 
 Per repeat, interleaved because the machine's speed drifts:
 
@@ -7,11 +9,17 @@ Per repeat, interleaved because the machine's speed drifts:
 - *raw*: the same compiled model stepped with ``mujoco.mj_step`` for ticks x steps-per-tick
   steps, replaying the controls the episode sent (so the physics, contacts included, is the same
   trajectory), in chunks of ``control_substeps`` as the body steps it;
+- *old raw*: the frozen model of before issue #7 (``scripts/fixtures/scene_v1.xml``: dt 0.002,
+  no skirting, no sleeping) from the same start, stepped with ``mj_step`` over the same simulated
+  time with the same controls (each new step's control held for the old steps it spans);
 - *split* (a separate, instrumented run): time in ``mj_step`` (the body's ``drive.step``: physics),
   the rest of the body's tick (sensing: the drive controller's loop, odor, battery, health), the agent's tick outside the
   body (steps: arbiter, executor, primitives) and ``runner.step`` outside the agent (recording:
   the episode table row). The instrumentation wraps functions from outside; the package's hot
   path carries no timing code.
+
+Printed: wall times and simulated seconds per wall second of each, the episode's overhead over
+its own raw physics (episode / raw) and its speed-up over the old raw physics (old raw / episode).
 
 Usage: python scripts/bench_mujoco.py [--ticks N] [--repeats R] [--seed S]
 """
@@ -24,6 +32,7 @@ import os
 import statistics
 import time
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: headless
@@ -31,6 +40,8 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: headless
 import mujoco
 
 from embodied_pet import config, runner
+
+OLD_MODEL = Path(__file__).resolve().parent / "fixtures" / "scene_v1.xml"
 
 
 def _config(ticks: int, seed: int) -> dict[str, Any]:
@@ -62,13 +73,23 @@ def time_episode(ticks: int, seed: int) -> float:
     return time.perf_counter() - start
 
 
-def time_raw(m: mujoco.MjModel, start: mujoco.MjData, calls: list) -> float:
+def old_model(start: mujoco.MjData, m: mujoco.MjModel) -> tuple[mujoco.MjModel, mujoco.MjData, int]:
+    """The frozen old model, its state at the episode's start pose, and old steps per new step."""
+    old = mujoco.MjModel.from_xml_path(str(OLD_MODEL))
+    d = mujoco.MjData(old)
+    for name in ("pet_root", "ball_root", "left_wheel", "right_wheel"):
+        d.joint(name).qpos = start.joint(name).qpos
+    mujoco.mj_forward(old, d)
+    return old, d, round(m.opt.timestep / old.opt.timestep)
+
+
+def time_raw(m: mujoco.MjModel, start: mujoco.MjData, calls: list, scale: int = 1) -> float:
     d = copy.copy(start)
     ctrl, step = d.ctrl, mujoco.mj_step
     t0 = time.perf_counter()
     for values, nstep in calls:
         ctrl[:] = values
-        step(m, d, nstep)
+        step(m, d, nstep * scale)
     return time.perf_counter() - t0
 
 
@@ -106,19 +127,27 @@ def main() -> None:
     p.add_argument("--seed", type=int, default=0)
     args = p.parse_args()
     m, start, calls = record_controls(args.ticks, args.seed)
+    old, old_start, scale = old_model(start, m)
     steps = sum(n for _, n in calls)
-    episode, raw = [], []
+    seconds = steps * m.opt.timestep
+    episode, raw, old_raw = [], [], []
     for _ in range(args.repeats):  # interleaved: the machine's speed drifts
         episode.append(time_episode(args.ticks, args.seed))
         raw.append(time_raw(m, start, calls))
-    ratios = [e / r for e, r in zip(episode, raw)]
-    print(f"{args.ticks} ticks, {steps} mj_step steps in {len(calls)} calls "
-          f"({steps / args.ticks:.0f} per tick), mujoco {mujoco.__version__}")
-    print(f"episode  best {min(episode):.3f} s  median {statistics.median(episode):.3f} s")
-    print(f"raw      best {min(raw):.3f} s  median {statistics.median(raw):.3f} s "
-          f"({steps / min(raw):,.0f} steps/s)")
-    print(f"ratio    best {min(episode) / min(raw):.3f}  median {statistics.median(ratios):.3f}"
-          f"  (target <= 1.15)")
+        old_raw.append(time_raw(old, old_start, calls, scale))
+    print(f"{args.ticks} ticks = {seconds:.0f} s simulated; {steps} mj_step steps of "
+          f"{m.opt.timestep:g} s in {len(calls)} calls ({steps / args.ticks:.0f} per tick); "
+          f"old model: {steps * scale} steps of {old.opt.timestep:g} s; mujoco {mujoco.__version__}")
+    for name, times in (("episode", episode), ("raw", raw), ("old raw", old_raw)):
+        print(f"{name:8s} best {min(times):.3f} s  median {statistics.median(times):.3f} s  "
+              f"{seconds / min(times):,.0f} simulated s per wall s (best)")
+    overhead = [e / r for e, r in zip(episode, raw)]
+    speedup = [o / e for o, e in zip(old_raw, episode)]
+    print(f"episode / raw (overhead over its own physics): best {min(episode) / min(raw):.3f}  "
+          f"median {statistics.median(overhead):.3f}")
+    print(f"speed-up of the episode over the old raw physics: best "
+          f"{min(old_raw) / min(episode):.2f}x  median {statistics.median(speedup):.2f}x  "
+          f"(target >= 2)")
     parts = split(args.ticks, args.seed)
     total = parts.pop("total")
     print("split (instrumented run): " + ", ".join(
