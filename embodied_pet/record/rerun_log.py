@@ -4,7 +4,7 @@ Every ``rr.`` call of the project lives in this module. Per-tick data is buffere
 ``send_columns`` every ``chunk_ticks`` ticks and at the end (a per-tick ``log`` call costs 35-80 µs,
 a column row ~2 µs); the room, the pet's and the ball's shapes and the series styles are static.
 
-Entities: ``world/room/{floor,walls,obstacles,food,docks}`` (static), ``world/pet`` (Transform3D per
+Entities: ``world/room/{floor,walls,obstacles,skirting,food,docks}`` (static), ``world/pet`` (Transform3D per
 tick) with ``world/pet/body`` and ``world/pet/heading`` under it, ``world/ball`` (+ ``/shape``),
 ``world/trail``, ``needs/{hunger,play}``, ``needs/thresholds/<name>``, ``processes/{hunger,play}``
 (0/1), ``body/{soc,upright}`` (MuJoCo), ``log/steps``, ``log/events``, ``camera/image`` (optional).
@@ -195,6 +195,7 @@ class RerunRecorder:
         for name, boxes, colour in (("floor", scene.floor, (205, 200, 190)),
                                     ("walls", scene.walls, (120, 120, 130)),
                                     ("obstacles", scene.obstacles, (90, 90, 105)),
+                                    ("skirting", scene.skirting, (158, 145, 128)),
                                     ("food", scene.food, (123, 44, 191))):
             if len(boxes):
                 log(f"world/room/{name}", rr.Boxes3D(centers=boxes.centers, colors=colour,

@@ -41,6 +41,8 @@ class Scene:
 
     Attributes:
         floor, walls, obstacles: the room (outer walls, interior walls or obstacle boxes).
+        skirting: the MuJoCo room's skirting drawn as flat bands at its mean height (its slopes
+            are not axis-aligned boxes); empty on the grid.
         food: grid food cells as flat boxes (empty on MuJoCo).
         docks: (n, 3) centres of MuJoCo charging zones (empty on the grid); ``dock_radius`` in m.
         pet_center, pet_half_size: the pet's body as an ellipsoid in the pet frame.
@@ -61,6 +63,7 @@ class Scene:
     arrow_vector: tuple[float, float, float]
     ball_radius: float
     trail_z: float
+    skirting: Boxes = Boxes.of([])
 
 
 def _outer(extent: tuple[float, float, float, float], thick: float, height: float) -> Boxes:
@@ -97,6 +100,7 @@ def grid_scene(body: Any) -> Scene:
 def mujoco_scene(body: Any) -> Scene:
     """The MuJoCo room from the body's RoomSpec and physics (walls, docks, obstacle heights)."""
     from embodied_pet.bodies.mujoco.models import BALL_RADIUS, WALL_HEIGHT, WALL_THICKNESS
+    from embodied_pet.bodies.mujoco.skirting import SKIRTING_HEIGHT, skirting_width
 
     spec, phys = body.spec, body.physics
     hx, hy = spec.size[0] / 2, spec.size[1] / 2
@@ -104,12 +108,18 @@ def mujoco_scene(body: Any) -> Scene:
     obstacles = Boxes.of([(o.center[0], o.center[1], o.height / 2, o.half_size[0], o.half_size[1],
                            o.height / 2) for o in spec.obstacles])
     docks = np.array([(x, y, 0.002) for x, y in phys.dock_positions()], np.float32).reshape(-1, 3)
+    w, h = skirting_width(), SKIRTING_HEIGHT / 2
+    bands = [(0.0, hy - w / 2, h / 2, hx, w / 2, h / 2), (0.0, -hy + w / 2, h / 2, hx, w / 2, h / 2),
+             (hx - w / 2, 0.0, h / 2, w / 2, hy, h / 2), (-hx + w / 2, 0.0, h / 2, w / 2, hy, h / 2)]
+    for o in spec.obstacles:
+        (cx, cy), (ox, oy) = o.center, o.half_size
+        bands.append((cx, cy, h / 2, ox + w, oy + w, h / 2))
     return Scene(floor=_floor(extent, 0.01), walls=_outer(extent, WALL_THICKNESS, WALL_HEIGHT),
                  obstacles=obstacles, food=Boxes.of([]), docks=docks,
                  dock_radius=float(phys.dock_radius),
-                 pet_center=(0.0, 0.0, 0.005), pet_half_size=(0.1, 0.1, 0.03),
+                 pet_center=(0.0, 0.0, 0.01), pet_half_size=(0.1, 0.1, 0.025),
                  arrow_origin=(0.0, 0.0, 0.045), arrow_vector=(0.22, 0.0, 0.0),
-                 ball_radius=BALL_RADIUS, trail_z=0.003)
+                 ball_radius=BALL_RADIUS, trail_z=0.003, skirting=Boxes.of(bands))
 
 
 def grid_sampler(body: Any) -> PoseSampler:

@@ -12,14 +12,15 @@ Energy drawn by the drive, per tick (``controller.Drive`` measures both terms in
 Calibration (``scripts/calibrate_battery.py`` prints the figures): driving straight at cruise
 speed (0.5 m/s, 0.246 m per tick) the motors do about 0.19 J of work per metre; with the losses
 the drive draws 3.2 J per metre, 0.80 J per grid-cell length (0.25 m), so ``soc_per_joule`` =
-0.0125 makes one cell of straight driving cost 0.01, the paper's hunger per movement step.
+0.0125 makes one cell of straight driving cost 0.01, the paper's hunger per movement step (0.0099
+at the 0.01 s timestep as at 0.002 s: the timestep change of issue #7 needed no recalibration).
 Starting from rest costs about a quarter of a cell more (the pet's kinetic energy), a quarter
-turn on the spot about two thirds of a cell (the wheel rims roll 0.17 m). Over default
-episodes (seeds 0-5) the drive draws about 4.8 J per metre of the pet's displacement on moving
-ticks (0.015 per cell) and 5.1 J/m over all ticks (0.016): turning on the spot, starting, backing
-off and pushing the ball (often into a corner) cost energy without moving the pet far; a trip to
-a dock costs about 0.011 per cell of its straight-line length. A tick docked restores
-``charge_per_tick`` = 0.1, the paper's hunger decrease per eating tick.
+turn on the spot about two thirds of a cell (the wheel rims roll 0.17 m). Over default episodes
+(seeds 0-2) the drive draws about 3.5 J per metre of the pet's displacement over all ticks
+(0.011 per cell; most of it nudging the ball straight along) and 4.0 J/m on the ticks of plain
+movement (0.0125): turning on the spot, starting and backing off cost energy without moving the
+pet far. A tick docked restores ``charge_per_tick`` = 0.1, the paper's hunger decrease per eating
+tick.
 """
 
 from __future__ import annotations
