@@ -30,8 +30,9 @@ class ConfigError(ValueError):
 
 
 class SimulationError(RuntimeError):
-    """The simulation failed (diverged, a watchdog fired); the message names the tick and the
-    simulated time. The run stops instead of resetting the state."""
+    """The simulation failed: the physics diverged, MuJoCo raised a warning, a body left the
+    room or moved absurdly fast, a watchdog fired; the message names the tick and the simulated
+    time. The run stops instead of going on with (or resetting) a broken state."""
 
 
 class Interrupted(KeyboardInterrupt):

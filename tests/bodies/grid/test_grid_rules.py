@@ -429,10 +429,12 @@ def test_the_toys_smell_field_is_the_path_distance_from_its_cell():
     assert world.toy_distance((5, 4))[4, 4] == 1
 
 
-def test_free_neighbours_and_food_neighbours_are_the_8_neighbours():
+def test_a_body_steps_to_free_neighbours_without_cutting_corners_and_eats_from_all_8():
     world = GridWorld(room(walls=((1, 1),)))
-    assert set(world.free_neighbours[(0, 0)]) == {(1, 0), (0, 1)}
-    assert len(world.free_neighbours[(5, 5)]) == 8
+    assert set(world.steps_from[(0, 0)]) == {(1, 0), (0, 1)}
+    assert len(world.steps_from[(5, 5)]) == 8
+    corner = GridWorld(room(walls=((1, 0),)))
+    assert (1, 1) not in corner.steps_from[(0, 0)]  # the wall at (1, 0) blocks the diagonal
     assert world.food_adjacent == {(10 + dx, 1 + dy) for dx, dy in NEIGHBOURS}
 
 
