@@ -7,6 +7,7 @@ pet's room is read from its :class:`RoomSpec` and physics.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -63,7 +64,7 @@ class Scene:
     arrow_vector: tuple[float, float, float]
     ball_radius: float
     trail_z: float
-    skirting: Boxes = Boxes.of([])
+    skirting: Boxes = dataclasses.field(default_factory=lambda: Boxes.of([]))
 
 
 def _outer(extent: tuple[float, float, float, float], thick: float, height: float) -> Boxes:

@@ -144,11 +144,13 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = ("grid", "m
         raise ConfigError(f"--workers must be an integer >= 1, got {workers!r}")
     base = config_mod.resolve(config, library)
     jobs = make_jobs(base, bodies, rooms, seeds, ticks)
-    room_names = {b: rooms_of(b) for b in bodies}
+    from embodied_pet.config import BODIES
+
+    room_names = {b: rooms_of(b) for b in BODIES}  # a file may speak of bodies not swept
     if criteria is None:
         chosen: tuple[Criterion, ...] = DEFAULT_CRITERIA
     elif isinstance(criteria, (str, Path)):
-        chosen = load_criteria(criteria, bodies, room_names)
+        chosen = load_criteria(criteria, BODIES, room_names)
     else:
         chosen = tuple(criteria)
     for body, row in _probe(jobs).items():

@@ -40,10 +40,11 @@ from embodied_pet.bodies.mujoco.controller import Drive, heading_of
 from embodied_pet.bodies.mujoco.models import RoomSpec, build_scene, room_variant
 from embodied_pet.bodies.mujoco.physics import PetPhysics
 from embodied_pet.bodies.mujoco.settings import MujocoSettings
+from embodied_pet.bodies.mujoco.skirting import skirting_width
 from embodied_pet.core.needs import Need
 from embodied_pet.core.outcomes import Amplitude, Result, Vector, change_of
 from embodied_pet.core.primitives import Primitive, bind
-from embodied_pet.errors import ConfigError, SimulationError  # noqa: F401  (re-exported)
+from embodied_pet.errors import ConfigError, SimulationError
 from embodied_pet.skills.movement import PRIMITIVE_AXES as AXES
 from embodied_pet.skills.pet import PRIMITIVES
 
@@ -101,6 +102,13 @@ class MujocoBody:
         self._controls = steps // s.control_substeps
         self._resolve(m)
         self._docks = [tuple(p) for p in self.physics.dock_positions().tolist()]
+        self._obstacles = odor.Obstacles(
+            [(o.center[0] - o.half_size[0], o.center[1] - o.half_size[1],
+              o.center[0] + o.half_size[0], o.center[1] + o.half_size[1])
+             for o in spec.obstacles], (spec.size[0] / 2, spec.size[1] / 2),
+            margin=skirting_width()) if spec.obstacles and s.odor_flow == "around" else None
+        self._dock_routes = ([self._obstacles.routes(d) for d in self._docks]
+                             if self._obstacles is not None else [])
 
         self.battery = Battery(s.battery)
         if own_start and spec.start_hunger is not None:  # a scenario's start state wins
@@ -162,8 +170,7 @@ class MujocoBody:
         else:
             work = travel = ex = ey = mx = my = 0.0
             pressed = None
-            self.drive.stop()
-            self.drive.step(self._m, self._d, self.steps_per_tick)
+            self.drive.coast()
         self._check_health()
         least = s.min_expected_progress / (1.4142135623730951 if cx and cy else 1.0)  # per axis
         for sym, (ax, ay) in AXES.items():
@@ -173,8 +180,8 @@ class MujocoBody:
         x1, y1 = self._d.qpos[q:q + 2].tolist()
         previous = self._p1.value
         self._sense()
-        docked = self._p1.value >= odor.MAX_ODOR
         playing = driving and self._toy >= odor.MAX_ODOR
+        docked = not playing and self._p1.value >= odor.MAX_ODOR
         self.drive_joules += self.battery.drive_energy(work, travel)
         self.battery.tick(work, travel, s.tick_seconds, docked)
         self.needs["play"].change(s.play_per_playing_tick if playing else s.play_per_idle_tick)
@@ -244,13 +251,15 @@ class MujocoBody:
             self._command[1] = axis[1]
 
     def _sample(self, noses: list[list[float]], sources: list[tuple[float, float]],
-                reach: float) -> tuple[list[float], list[float]]:
+                reach: float, routes: list[list[float]]) -> tuple[list[float], list[float]]:
         """(readings, concentrations) at the nose sites, both with the sensor noise.
 
         The noise is on the concentrations (the direction comes from them); a reading of a
-        concentration at or above saturation stays saturated.
+        concentration at or above saturation stays saturated. ``routes``: each source's
+        routes round the obstacles (see :class:`odor.Obstacles`).
         """
-        values = odor.concentration(noses, sources, reach, self.settings.odor_length)
+        values = odor.concentration(noses, sources, reach, self.settings.odor_length,
+                                    self._obstacles, routes)
         top = odor.MAX_ODOR
         noise = self.settings.odor_noise
         if not noise:
@@ -264,8 +273,11 @@ class MujocoBody:
         q = self._pet_q
         yaw = heading_of(*self._d.qpos[q + 3:q + 7].tolist())
         heading = (math.cos(yaw), math.sin(yaw))
-        food, food_c = self._sample(noses, self._docks, self.physics.dock_radius)
-        ball, ball_c = self._sample(noses, [self._ball_xy()], self.settings.ball_reach)
+        food, food_c = self._sample(noses, self._docks, self.physics.dock_radius,
+                                    self._dock_routes)
+        ball_xy = self._ball_xy()
+        ball, ball_c = self._sample(noses, [ball_xy], self.settings.ball_reach,
+                                    self._ball_routes(ball_xy))
         self._p1 = Amplitude(sum(food) / len(food))
         self._toy = sum(ball) / len(ball)  # the ball's odor at the nose: playing when saturated
         self._p7 = Vector(*odor.direction(noses, food_c, heading))
@@ -276,11 +288,15 @@ class MujocoBody:
         b = self._ball_q
         return self._d.qpos[b], self._d.qpos[b + 1]
 
+    def _ball_routes(self, ball: tuple[float, float]) -> list[list[float]]:
+        return [self._obstacles.routes(ball)] if self._obstacles is not None else []
+
     def _toy_at_nose(self) -> bool:
         """Whether the ball's odor saturates every nose site now (the bumper reflex asks)."""
         noses = self.physics.nose_positions().tolist()
-        return min(odor.odor(noses, [self._ball_xy()], self.settings.ball_reach,
-                             self.settings.odor_length)) >= odor.MAX_ODOR
+        ball = self._ball_xy()
+        return min(odor.odor(noses, [ball], self.settings.ball_reach, self.settings.odor_length,
+                             self._obstacles, self._ball_routes(ball))) >= odor.MAX_ODOR
 
     def _check_health(self) -> None:
         d = self._d

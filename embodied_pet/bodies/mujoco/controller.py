@@ -149,6 +149,7 @@ class Drive:
         m = model
         self.cfg, self.model, self.data, self.step = cfg, model, data, step
         self.substeps, self.periods, self.toy_at_nose = substeps, periods, toy_at_nose
+        self.on_period: Callable[[], None] | None = None  # called after every control period
         self.dt = substeps * float(m.opt.timestep)
         root = m.joint("pet_root")
         self._q, self._v = int(m.jnt_qposadr[root.id]), int(m.jnt_dofadr[root.id])
@@ -162,6 +163,15 @@ class Drive:
         self._cos_backoff = math.cos(cfg.backoff_error)
         self._reverse_periods = round(cfg.backoff_time / self.dt)
         self.backing, self.reverse = False, 0
+
+    def coast(self) -> None:
+        """A tick without movement: the drive stopped, the physics stepped period by period
+        (so a watcher sees every control period, and Ctrl-C answers within one)."""
+        self.stop()
+        for _ in range(self.periods):
+            self.step(self.model, self.data, self.substeps)
+            if self.on_period is not None:
+                self.on_period()
 
     def stop(self) -> None:
         """Command zero speed and forget the reflex (a tick without movement follows)."""
@@ -215,6 +225,8 @@ class Drive:
             change = forward - speed
             speed += dv if change > dv else max(change, -dv)
             step(m, d, n)
+            if self.on_period is not None:
+                self.on_period()
             f0, f1 = force.tolist()
             v0, v1 = velocity.tolist()
             p0, p1 = f0 * v0, f1 * v1

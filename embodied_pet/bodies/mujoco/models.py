@@ -26,7 +26,6 @@ from embodied_pet.bodies.mujoco.rooms import (  # noqa: F401  (re-exported: the 
     RoomSpec,
     room_variant,
 )
-
 from embodied_pet.bodies.mujoco.skirting import Ramp, obstacle_hull, room_ramps
 
 MODELS_ENV = "EMBODIED_PET_MODELS"

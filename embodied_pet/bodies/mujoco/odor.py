@@ -10,34 +10,153 @@ does not saturate, so the direction stays informative at the source. With satura
 would be flat within ``reach``: at the ball (reach 0.2 m, the nose 7-12 cm from its centre at
 contact) half the directions fell back to the pet's heading and the rest were off by ~44 deg.
 
+Odor flows around obstacles, not through them (:class:`Obstacles`): the distance that sets the
+concentration is the shortest path from the source round the room's interior obstacles, as the
+grid's smell follows the path distance round its walls (DESIGN.md section 5). Behind an obstacle
+the gradient therefore points round its nearest free end, not into it.
+
 The functions work on short sequences of (x, y) pairs (three nose sites, a few sources) in plain
 Python: at this size that is several times cheaper than numpy, and they run every tick.
 """
 
 from __future__ import annotations
 
+import heapq
 import math
 from collections.abc import Iterable, Sequence
 
 MAX_ODOR = 0.5
 
 Point = Sequence[float]
+Box = tuple[float, float, float, float]
+"""An axis-aligned obstacle's footprint: (x0, y0, x1, y1), m."""
+
+_CLEAR = 1e-6  # m a path's corner points stand off an obstacle's corner
+
+
+class Obstacles:
+    """What odor flows around: the room's interior obstacles, with a margin round each.
+
+    Distances are shortest paths over the room's floor round the obstacles grown by ``margin``:
+    straight where the segment misses them, else round their corners (a visibility graph), so
+    a path rounds a corner at that distance instead of grazing it. A point within the margin
+    (on an obstacle's skirting) first goes straight out to the margin's edge, so the field is
+    continuous there and leads off the obstacle. A corner outside the room (an obstacle that
+    meets a wall) is not a way round.
+
+    Args:
+        boxes: the obstacles' footprints.
+        half: the room's half extents (x, y), m.
+        margin: how far a path keeps from an obstacle, m.
+    """
+
+    def __init__(self, boxes: Sequence[Box], half: tuple[float, float],
+                 margin: float = 0.0) -> None:
+        self.boxes = tuple(boxes)
+        self.grown = tuple((x0 - margin, y0 - margin, x1 + margin, y1 + margin)
+                           for x0, y0, x1, y1 in self.boxes)
+        self._half = half
+        e = _CLEAR
+        hx, hy = half
+        self.corners = [(x, y) for x0, y0, x1, y1 in self.grown
+                        for x in (x0 - e, x1 + e) for y in (y0 - e, y1 + e)
+                        if abs(x) < hx and abs(y) < hy]
+        self._edges = [[math.hypot(a[0] - b[0], a[1] - b[1]) if i != j and self.visible(a, b)
+                        else math.inf for j, b in enumerate(self.corners)]
+                       for i, a in enumerate(self.corners)]
+
+    def visible(self, p: Point, q: Point) -> bool:
+        """Whether the segment from ``p`` to ``q`` misses every grown obstacle's interior."""
+        px, py = p[0], p[1]
+        dx, dy = q[0] - px, q[1] - py
+        for x0, y0, x1, y1 in self.grown:
+            t0, t1 = 0.0, 1.0  # Liang-Barsky: the part of the segment inside the box
+            for d, lo, hi, start in ((dx, x0, x1, px), (dy, y0, y1, py)):
+                if d == 0.0:
+                    if not lo < start < hi:
+                        t0, t1 = 1.0, 0.0
+                        break
+                    continue
+                a, b = (lo - start) / d, (hi - start) / d
+                if a > b:
+                    a, b = b, a
+                t0, t1 = max(t0, a), min(t1, b)
+                if t0 >= t1:
+                    break
+            if t1 - t0 > 1e-12:
+                return False
+        return True
+
+    def out(self, p: Point) -> tuple[tuple[float, float], float]:
+        """``p`` moved straight out to the edge of the grown obstacle it lies in (the nearest
+        edge that is not a wall), and how far it moved; ``p`` itself, 0, outside them."""
+        x, y, moved = float(p[0]), float(p[1]), 0.0
+        hx, hy = self._half
+        for x0, y0, x1, y1 in self.grown:
+            if not (x0 < x < x1 and y0 < y < y1):
+                continue
+            e = _CLEAR
+            exits = [(x - x0, (x0 - e, y)), (x1 - x, (x1 + e, y)),
+                     (y - y0, (x, y0 - e)), (y1 - y, (x, y1 + e))]
+            d, (x, y) = min((d, q) for d, q in exits if abs(q[0]) < hx and abs(q[1]) < hy)
+            moved += d
+        return (x, y), moved
+
+    def routes(self, source: Point) -> list[float]:
+        """The shortest path from each corner to ``source`` (inf where none), for
+        :meth:`distance`; compute it once per source position."""
+        n = len(self.corners)
+        source, extra = self.out(source)
+        best = [math.hypot(c[0] - source[0], c[1] - source[1]) + extra
+                if self.visible(c, source) else math.inf for c in self.corners]
+        heap = [(d, i) for i, d in enumerate(best) if d < math.inf]
+        heapq.heapify(heap)
+        done = [False] * n
+        while heap:
+            d, i = heapq.heappop(heap)
+            if done[i]:
+                continue
+            done[i] = True
+            for j, w in enumerate(self._edges[i]):
+                if d + w < best[j]:
+                    best[j] = d + w
+                    heapq.heappush(heap, (best[j], j))
+        return best
+
+    def distance(self, point: Point, source: Point, routes: Sequence[float]) -> float:
+        """The shortest path from ``point`` to ``source`` round the obstacles (``routes``:
+        :meth:`routes` of the source); inf if the point is walled in."""
+        (px, py), extra = self.out(point)
+        (sx, sy), at_source = self.out(source)
+        if self.visible((px, py), (sx, sy)):
+            return math.hypot(px - sx, py - sy) + extra + at_source
+        return extra + min((math.hypot(px - c[0], py - c[1]) + r
+                            for c, r in zip(self.corners, routes, strict=True)
+                            if r < math.inf and self.visible((px, py), c)), default=math.inf)
 
 
 def concentration(points: Iterable[Point], sources: Sequence[Point], reach: float,
-                  length: float) -> list[float]:
-    """Concentrations at ``points``: 0.5 at ``reach`` from the nearest source, e-fold per ``length``."""
+                  length: float, obstacles: Obstacles | None = None,
+                  routes: Sequence[Sequence[float]] = ()) -> list[float]:
+    """Concentrations at ``points``: 0.5 at ``reach`` from the nearest source, e-fold per
+    ``length`` of the distance (round ``obstacles``, with each source's ``routes``)."""
     out = []
     for px, py in points:
-        d = min(math.hypot(px - sx, py - sy) for sx, sy in sources)
+        if obstacles is None:
+            d = min(math.hypot(px - sx, py - sy) for sx, sy in sources)
+        else:
+            d = min(obstacles.distance((px, py), s, r)
+                    for s, r in zip(sources, routes, strict=True))
         out.append(MAX_ODOR * math.exp((reach - d) / length))
     return out
 
 
 def odor(points: Iterable[Point], sources: Sequence[Point], reach: float,
-         length: float) -> list[float]:
+         length: float, obstacles: Obstacles | None = None,
+         routes: Sequence[Sequence[float]] = ()) -> list[float]:
     """Readings at ``points`` for ``sources``: the concentration saturated at 0.5 (within ``reach``)."""
-    return [min(MAX_ODOR, c) for c in concentration(points, sources, reach, length)]
+    return [min(MAX_ODOR, c)
+            for c in concentration(points, sources, reach, length, obstacles, routes)]
 
 
 def gradient(points: Sequence[Point], values: Sequence[float]) -> tuple[float, float]:

@@ -14,6 +14,10 @@ DOCK_RADIUS = 0.3
 WALL_HEIGHT = 0.25
 WALL_THICKNESS = 0.05
 BALL_RADIUS = 0.08
+MIN_PASSAGE = 0.35
+"""The narrowest gap between an obstacle and a wall (or another obstacle), m: the pet (0.245 m
+wide) passes with room to turn. A narrower gap would let the ball in but not the pet, a trap;
+obstacles either leave this much or meet the wall."""
 PET_REST_HEIGHT = 0.04
 """Height of the pet's body frame (the axle centre) above the floor when resting, in m."""
 
@@ -49,6 +53,31 @@ class Obstacle:
             raise ValueError(f"obstacle height {self.height:g} must be > 0")
 
 
+def _check_passages(obstacles: tuple[Obstacle, ...], half: tuple[float, float]) -> None:
+    """Every gap an obstacle leaves to a wall or another obstacle is 0 or at least MIN_PASSAGE."""
+    def trap(gap: float) -> bool:
+        return 1e-9 < gap < MIN_PASSAGE
+
+    for i, o in enumerate(obstacles):
+        (cx, cy), (ox, oy) = o.center, o.half_size
+        gaps = {"west": cx - ox + half[0], "east": half[0] - cx - ox,
+                "south": cy - oy + half[1], "north": half[1] - cy - oy}
+        for wall, gap in gaps.items():
+            if trap(gap):
+                raise ValueError(
+                    f"obstacle {i} leaves a {gap:.2f} m gap to the {wall} wall: too narrow for "
+                    f"the pet to pass, wide enough to trap the ball; make it meet the wall (gap "
+                    f"0) or leave at least {MIN_PASSAGE} m")
+        for j in range(i):
+            (dx_, dy_), (px, py) = obstacles[j].center, obstacles[j].half_size
+            gx, gy = abs(cx - dx_) - ox - px, abs(cy - dy_) - oy - py
+            gap = math.hypot(gx, gy) if gx > 0 and gy > 0 else max(gx, gy)
+            if trap(gap):
+                raise ValueError(
+                    f"obstacles {j} and {i} leave a {gap:.2f} m gap between them: too narrow "
+                    f"for the pet to pass; make them meet or leave at least {MIN_PASSAGE} m")
+
+
 @dataclass(frozen=True)
 class RoomSpec:
     """What a room looks like: its size, docks, obstacles, ball and where the pet starts.
@@ -80,16 +109,17 @@ class RoomSpec:
             _check_inside(f"dock {i}", dock, half, DOCK_RADIUS, self.size)
         for i, obstacle in enumerate(self.obstacles):
             _check_inside(f"obstacle {i}", obstacle.center, half, 0.0, self.size)
+        _check_passages(self.obstacles, half)
         _check_inside("ball", self.ball, half, BALL_RADIUS, self.size)
         _check_inside("pet start", self.pet_start[:2], half, 0.12, self.size)
 
 
 ROOM_VARIANTS: dict[str, RoomSpec] = {
     "default": RoomSpec(),
-    # A wall-like obstacle across the straight line from the start to the nearest dock (dock 0);
-    # the way around is east of it (the gap to the west wall is 0.1 m, too narrow for the pet).
+    # A wall-like obstacle across the straight line from the start to the nearest dock (dock 0),
+    # from the west wall to x = -0.7: the way around is east of it.
     "blocked": RoomSpec(
-        obstacles=(Obstacle(center=(-1.3, -0.6), half_size=(0.6, 0.05)),),
+        obstacles=(Obstacle(center=(-1.35, -0.6), half_size=(0.65, 0.05)),),
         pet_start=(-1.3, 0.3, -math.pi / 2),
         start_hunger=0.75,
     ),

@@ -17,6 +17,10 @@ from embodied_pet.errors import ConfigError, check_one_of
 
 ROOMS = tuple(ROOM_VARIANTS)
 STARTS = ("auto", "random", "room")
+ODOR_FLOWS = ("around", "straight")
+MAX_TICK_SECONDS = 10.0
+"""The longest tick, s (a tick runs in control periods, so Ctrl-C still answers within one)."""
+MAX_CONTROL_SUBSTEPS = 1000
 
 
 @dataclass(frozen=True)
@@ -33,6 +37,10 @@ class MujocoSettings:
             the 0.01 s timestep; the wheel-speed servo is MuJoCo's velocity actuator, at the
             physics rate).
         odor_length: length scale (m) over which an odor falls by 1/e outside its source's reach.
+        odor_flow: ``around``: odor flows round the room's obstacles (the distance that sets a
+            concentration is the shortest path round them, as the grid's smell follows the path
+            round its walls); ``straight``: it passes over them (the straight-line distance), so
+            an obstacle between the pet and a dock is met head-on and gone round by S3's detour.
         ball_reach: distance from the ball's centre within which its odor is 0.5.
         odor_noise: standard deviation of the noise on each odor sample.
         drive_noise: relative standard deviation of the forward speed per tick.
@@ -54,6 +62,7 @@ class MujocoSettings:
     tick_seconds: float = 0.5
     control_substeps: int = 2
     odor_length: float = 1.0
+    odor_flow: str = "around"
     ball_reach: float = 0.2
     odor_noise: float = 2e-4
     drive_noise: float = 0.02
@@ -71,6 +80,7 @@ class MujocoSettings:
     def __post_init__(self) -> None:
         check_one_of("mujoco.room", self.room, ROOMS)
         check_one_of("mujoco.start", self.start, STARTS)
+        check_one_of("mujoco.odor_flow", self.odor_flow, ODOR_FLOWS)
         positive = ("tick_seconds", "odor_length", "ball_reach", "block_fraction", "aligned",
                     "max_speed")
         for name in positive:
@@ -81,9 +91,13 @@ class MujocoSettings:
             v = getattr(self, name)
             if not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
                 raise ConfigError(f"mujoco.{name} must be a number >= 0, got {v!r}")
-        if not isinstance(self.control_substeps, int) or self.control_substeps < 1:
-            raise ConfigError(
-                f"mujoco.control_substeps must be an integer >= 1, got {self.control_substeps!r}")
+        if self.tick_seconds > MAX_TICK_SECONDS:
+            raise ConfigError(f"mujoco.tick_seconds must be at most {MAX_TICK_SECONDS:g} s, got "
+                              f"{self.tick_seconds!r}")
+        substeps = self.control_substeps
+        if not isinstance(substeps, int) or not 1 <= substeps <= MAX_CONTROL_SUBSTEPS:
+            raise ConfigError(f"mujoco.control_substeps must be an integer in [1, "
+                              f"{MAX_CONTROL_SUBSTEPS}], got {substeps!r}")
         if not 0.0 <= self.initial_play <= 1.0:
             raise ConfigError(f"mujoco.initial_play must be in [0, 1], got {self.initial_play!r}")
         for name in ("play_per_idle_tick", "play_per_playing_tick"):

@@ -115,7 +115,7 @@ def test_p7_points_towards_the_nearest_dock(body: MujocoBody, x: float, y: float
 
 def test_p7_comes_from_the_sampled_field_not_from_the_docks(
         body: MujocoBody, monkeypatch: pytest.MonkeyPatch) -> None:
-    def northward(points, sources, reach, length):
+    def northward(points, sources, reach, length, *_around):
         return [0.25 + 0.1 * float(p[1]) for p in points]
 
     monkeypatch.setattr(odor, "concentration", northward)

@@ -23,9 +23,9 @@ MOTORS = ("p3", "p4", "p5", "p6")
 NOSES = ((0.09, 0.05), (0.09, -0.05), (0.13, 0.0))  # the nose sites in the pet's frame (pet.xml)
 
 
-def _episode(ticks: int, room: str = "default", seed: int = 0) -> runner.Episode:
+def _episode(ticks: int, room: str = "default", seed: int = 0, **mujoco) -> runner.Episode:
     cfg = config.validate({**config.defaults(), "ticks": ticks, "seed": seed,
-                           "mujoco": {**config.defaults()["mujoco"], "room": room}})
+                           "mujoco": {**config.defaults()["mujoco"], "room": room, **mujoco}})
     ep = runner.build(cfg)
     for _ in range(ticks):
         runner.step(ep)
@@ -124,6 +124,14 @@ def test_the_pet_runs_the_papers_process_paths(default_episode: runner.Episode) 
 
 @pytest.fixture(scope="module")
 def blocked_episode() -> runner.Episode:
+    """Odor passing straight over the obstacle: the pet meets it head-on (the paper's case of a
+    blocked motor primitive, a conflict and an adaptation)."""
+    return _episode(150, room="blocked", odor_flow="straight")
+
+
+@pytest.fixture(scope="module")
+def around_episode() -> runner.Episode:
+    """The default: odor flows round the obstacle, as the grid's smell follows its walls."""
     return _episode(150, room="blocked")
 
 
@@ -141,21 +149,34 @@ def test_the_blocked_path_shows_result_0_conflict_adaptation_then_eating(
     first = blocked[0]
     assert first["source"] == "p6"  # south, into the obstacle, towards the nearest dock
     row = _rows(ep)[first["tick"]]
-    assert -0.55 < row["y"] < -0.3 and abs(row["x"] + 1.3) < 0.2  # at the obstacle
+    assert -0.55 < row["y"] < -0.3 and -1.5 < row["x"] < -0.8  # at the obstacle
     after = [e for e in events if e["tick"] >= first["tick"]]
     assert any(e["kind"] == "adaptation" and e["action"] == "recompose" for e in after)
     assert any(e["kind"] == "adaptation" and e["action"] == "reassign_goal" for e in after)
     assert _docked(ep, _rows(ep)[eat])
 
 
-def test_the_blocked_path_goes_round_the_obstacle_not_through_it(
-        blocked_episode: runner.Episode) -> None:
-    rows = _rows(blocked_episode)
-    eat = blocked_episode.table.column("activity").index("eating")
-    for row in rows[:eat]:  # the obstacle spans x in [-1.9, -0.7], y in [-0.65, -0.55]
-        assert not (-1.9 < row["x"] < -0.7 and -0.75 < row["y"] < -0.45)
+@pytest.mark.parametrize("name", ["blocked_episode", "around_episode"])
+def test_the_blocked_path_goes_round_the_obstacle_not_through_it(name: str,
+                                                                 request: pytest.FixtureRequest):
+    ep = request.getfixturevalue(name)
+    rows = _rows(ep)
+    eat = ep.table.column("activity").index("eating")
+    for row in rows[:eat]:  # the obstacle spans x in [-2.0, -0.7], y in [-0.65, -0.55]
+        assert not (-2.0 < row["x"] < -0.7 and -0.75 < row["y"] < -0.45)
     crossing = [r for r in rows[:eat + 1] if r["y"] < -0.75]
-    assert crossing and (crossing[0]["x"] > -0.7 or crossing[0]["x"] < -1.9)
+    assert crossing and crossing[0]["x"] > -0.7  # by its free end, east
+
+
+def test_odor_flowing_round_the_obstacle_leads_the_pet_round_it_without_a_blocked_move(
+        around_episode: runner.Episode) -> None:
+    ep = around_episode
+    activity = ep.table.column("activity")
+    eat = activity.index("eating")
+    blocked = [e for e in ep.trace.events if e["tick"] <= eat and e["kind"] == "conflict"
+               and e["source"] in MOTORS]
+    assert blocked == [] and eat < 40 and _docked(ep, _rows(ep)[eat])
+    assert max(ep.table.column("hunger")[:eat + 1]) <= 0.9
 
 
 # -- the shared step library and the other rooms ---------------------------------------------
@@ -189,7 +210,5 @@ def test_every_room_plays_and_eats(room_episode: runner.Episode) -> None:
     assert _efficiency(room_episode) >= 0.5
 
 
-def test_rooms_without_obstacles_keep_hunger_below_0_9(room_episode: runner.Episode) -> None:
-    if room_episode.body.spec.obstacles:
-        pytest.skip("round the blocked room's obstacle hunger still peaks near 1 (see README)")
+def test_every_room_keeps_hunger_below_0_9(room_episode: runner.Episode) -> None:
     assert max(room_episode.table.column("hunger")) <= 0.9

@@ -150,6 +150,15 @@ def test_a_docked_pet_resting_beside_the_ball_eats_but_does_not_play(body: Mujoc
     assert body.need("play") == pytest.approx(0.15)  # the play need grows: no deadlock at 0
 
 
+def test_dribbling_the_ball_across_a_dock_is_playing_not_eating(body: MujocoBody) -> None:
+    """One consummatory activity a tick: a playing tick charges nothing."""
+    dx, dy = body.spec.docks[0]
+    _place(body, (dx - 0.1, dy, 0.0), (dx - 0.1 + CONTACT, dy))
+    body.battery.soc = 0.5
+    _tick(body, "p3")
+    assert body.activity == "playing" and body.battery.soc < 0.5
+
+
 def test_driving_far_from_the_ball_is_not_playing(body: MujocoBody) -> None:
     _place(body, (0.0, 0.0, 0.0), (0.0, 1.5))
     _tick(body, "p3")
