@@ -64,7 +64,12 @@ def _add_run_options(p: argparse.ArgumentParser) -> None:
     v.add_argument("--camera", help="video camera: overview (default), chase or follow")
     v.add_argument("--size", help="video size WIDTHxHEIGHT, multiples of 16 (default 640x480)")
     v.add_argument("--fps", type=float, help="video frame rate (default 30)")
-    v.add_argument("--video-every", type=int, help="a video frame every K ticks (default 1)")
+    v.add_argument("--video-every", type=int,
+                   help="without a speed, a video frame every K ticks (default 1)")
+    v.add_argument("--speed", type=float,
+                   help="playback speed: simulated seconds per video second, frames at their "
+                        "true simulated times inside the ticks (1: real time; default 10)")
+    v.add_argument("--video-ticks", help="record only the ticks A <= t < B, e.g. 40:60")
     v.add_argument("--quality", help="render quality: fast (default: no MSAA, no shadows), "
                                      "balanced (shadows) or high (4x MSAA and shadows)")
     v.add_argument("--rerun-images", action="store_true",
@@ -111,7 +116,10 @@ def _add_compare_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--camera", help="MuJoCo camera: overview (default), chase or follow")
     p.add_argument("--size", help="size of each panel, WIDTHxHEIGHT (default 640x480)")
     p.add_argument("--fps", type=float, help="video frame rate (default 30)")
-    p.add_argument("--video-every", type=int, help="a frame every K ticks (default 1)")
+    p.add_argument("--video-every", type=int, help="without a speed, a frame every K ticks")
+    p.add_argument("--speed", type=float, help="simulated seconds per video second "
+                                                "(default 10)")
+    p.add_argument("--video-ticks", help="record only the ticks A <= t < B, e.g. 40:60")
     p.add_argument("--quality", help="MuJoCo render quality: fast (default), balanced, high")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     _add_debug(p)
@@ -169,13 +177,27 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
         rec["rerun"] = False
     if args.rerun_images:
         rec["rerun_images"] = True
+    if args.video_every is not None:
+        rec["speed"] = None  # a time-lapse of ticks instead of a playback speed
     for key, value in (("gl", args.gl), ("camera", args.camera), ("fps", args.fps),
-                       ("video_every", args.video_every), ("quality", args.quality)):
+                       ("video_every", args.video_every), ("quality", args.quality),
+                       ("speed", args.speed)):
         if value is not None:
             rec[key] = value
     if args.size is not None:
         rec["size"] = _size(args.size)
+    if args.video_ticks is not None:
+        rec["video_ticks"] = _stretch(args.video_ticks)
     return config_mod.validate(cfg)
+
+
+def _stretch(text: str) -> list[int]:
+    try:
+        a, b = (int(v) for v in text.split(":"))
+    except ValueError:
+        raise ConfigError(f"--video-ticks must look like 40:60 (ticks A <= t < B), "
+                          f"got {text!r}") from None
+    return [a, b]
 
 
 def _size(text: str) -> list[int]:

@@ -54,6 +54,8 @@ DEFAULTS: dict[str, Any] = {
         "size": [640, 480],
         "fps": 30,
         "video_every": 1,
+        "speed": 10.0,
+        "video_ticks": None,
         "quality": "fast",
         "rerun": True,
         "rerun_images": False,
@@ -69,6 +71,8 @@ MAX_TICKS = 10_000_000
 MAX_SEED = 2**32 - 1
 MAX_FPS = 240
 MIN_FPS = 1
+MIN_SPEED, MAX_SPEED = 0.05, 1000.0
+"""Playback speeds (simulated seconds per video second) a video may have."""
 
 CAMERAS = ("overview", "chase", "follow")
 """The pet scene's cameras (models/scene.xml, pet.xml)."""
@@ -252,6 +256,15 @@ def _validate_record(rec: dict[str, Any]) -> None:
                           "frames (drop --no-video or --rerun-images)")
     _number(rec, "fps", "record.", MIN_FPS, MAX_FPS)
     _integer(rec, "video_every", 1, MAX_TICKS, "record.")
+    _number(rec, "speed", "record.", MIN_SPEED, MAX_SPEED, allow_none=True)
+    stretch = rec["video_ticks"]
+    if stretch is not None:
+        ok = (isinstance(stretch, (list, tuple)) and len(stretch) == 2
+              and all(isinstance(v, int) and not isinstance(v, bool) for v in stretch)
+              and 0 <= stretch[0] < stretch[1] <= MAX_TICKS)
+        if not ok:
+            raise ConfigError(f"record.video_ticks must be [A, B] with 0 <= A < B (the ticks "
+                              f"A <= t < B), e.g. 40:60; got {stretch!r}")
 
 
 def policies(cfg: dict[str, Any]) -> tuple[TriggerPolicy, ...]:

@@ -195,8 +195,10 @@ def recorders_for(cfg: dict[str, Any]) -> list[Recorder]:
     if rec["video"]:
         from embodied_pet.record.video_recorder import VideoRecorder
 
+        stretch = rec["video_ticks"]
         video = VideoRecorder(camera=rec["camera"], size=tuple(rec["size"]), fps=rec["fps"],
-                              every=rec["video_every"], quality=rec["quality"])
+                              every=rec["video_every"], quality=rec["quality"],
+                              speed=rec["speed"], ticks=tuple(stretch) if stretch else None)
         out.append(video)
     if rec["rerun"]:
         from embodied_pet.record.rerun_log import RerunRecorder

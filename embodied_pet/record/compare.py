@@ -20,6 +20,7 @@ import numpy as np
 
 from embodied_pet import runner
 from embodied_pet.record.explain import HOLD_SECONDS
+from embodied_pet.record.frame_clock import FrameClock
 from embodied_pet.record.run_folder import RunFolder
 from embodied_pet.record.video import VideoWriter
 from embodied_pet.record.video_recorder import POSTER_NAME, Panel, write_png
@@ -51,9 +52,13 @@ def compare(cfg: dict[str, Any], out: str | Path, size: tuple[int, int] = (640, 
             progress: Callable[[int], None] | None = None) -> Path:
     """Run the configuration on both bodies and write the side-by-side video into ``out``.
 
+    Both episodes take tick ``t`` before a frame of tick ``t`` is drawn; with a playback speed
+    the frames fall inside the MuJoCo pet's ticks (at its control periods) and the grid pet is
+    drawn the same part of the way along its move, so the panels stay aligned by tick.
+
     Args:
         cfg: a validated configuration (its ``body`` is ignored; ``record`` gives the fps, the
-            ticks per frame, the MuJoCo camera and quality).
+            speed or the ticks per frame, the stretch of ticks, the MuJoCo camera, quality).
         out: the folder to write (atomically, like a run folder).
         size: (width, height) of each panel; the video is twice as wide.
         progress: called with the ticks done after each tick.
@@ -62,7 +67,8 @@ def compare(cfg: dict[str, Any], out: str | Path, size: tuple[int, int] = (640, 
         The folder written.
     """
     rec = cfg["record"]
-    every, fps = rec["video_every"], rec["fps"]
+    stretch = tuple(rec["video_ticks"]) if rec["video_ticks"] else None
+    clock = FrameClock(rec["fps"], rec["video_every"], rec["speed"], stretch)  # type: ignore[arg-type]
     with RunFolder(out) as folder:
         subs = {b: _Subfolder(folder, b) for b in BODIES}
         sinks = []
@@ -77,22 +83,36 @@ def compare(cfg: dict[str, Any], out: str | Path, size: tuple[int, int] = (640, 
                 trace = open(subs[body].file("trace.jsonl"), "w")  # noqa: SIM115
                 sinks += [table, trace]
                 episodes[body] = runner.build(bcfg, table_sink=table, trace_sink=trace)
-            writer = VideoWriter(folder.file(VIDEO_NAME), (2 * size[0], size[1]), fps)
-            poster_at = (-(-cfg["ticks"] // every)) // 2
+            grid, mujoco = episodes["grid"], episodes["mujoco"]
+            length = mujoco.body.tick_seconds  # the clock runs on the MuJoCo pet's time
+            hold = HOLD_SECONDS * clock.ticks_per_video_second(length)
+            panels = {b: Panel(ep, size, rec["camera"], rec["quality"], hold_ticks=hold,
+                               chain=True) for b, ep in episodes.items()}
+            writer = VideoWriter(folder.file(VIDEO_NAME), (2 * size[0], size[1]), rec["fps"])
+            poster = (clock.frames(cfg["ticks"], length) // 2, Path(folder.file(POSTER_NAME)))
+            start = [mujoco.body.time]
+
+            def draw(tick: int, parts: list[float]) -> None:
+                for part in parts:
+                    frame = np.hstack([panels["grid"].frame(tick, part),
+                                       panels["mujoco"].frame(tick)])
+                    if writer.frames == poster[0]:  # type: ignore[union-attr]
+                        write_png(frame, poster[1])
+                    writer.write(frame)  # type: ignore[union-attr]
+
+            if clock.speed is not None:
+                mujoco.body.watch_periods(lambda: draw(
+                    mujoco.agent.tick_count,
+                    clock.due(mujoco.agent.tick_count, start[0], mujoco.body.time, length)))
             for t in range(cfg["ticks"]):
-                for ep in episodes.values():
-                    runner.step(ep)
-                if not panels:  # the panels read the first rows
-                    panels = {b: Panel(ep, size, rec["camera"], rec["quality"],
-                                       hold_ticks=HOLD_SECONDS * fps * every, chain=True)
-                              for b, ep in episodes.items()}
-                if t % every == 0:
-                    frame = np.hstack([panels[b].frame() for b in BODIES])
-                    if writer.frames == poster_at:
-                        write_png(frame, Path(folder.file(POSTER_NAME)))
-                    writer.write(frame)
+                runner.step(grid)
+                runner.step(mujoco)
+                if clock.speed is None:
+                    draw(t, clock.due(t, start[0], mujoco.body.time, length))
+                start[0] = mujoco.body.time
                 if progress is not None:
                     progress(t + 1)
+            mujoco.body.watch_periods(None)
             for ep in episodes.values():
                 ep.agent.close()
             writer.close()

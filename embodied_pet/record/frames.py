@@ -214,12 +214,16 @@ class GridFrames:
             self._paint(img, cell, cross, (0, 0, 0))
         return img
 
-    def render(self, trail: Sequence[tuple[float, float, str]] = ()) -> np.ndarray:
+    def render(self, trail: Sequence[tuple[float, float, str]] = (),
+               came_from: tuple[float, float] | None = None, part: float = 1.0) -> np.ndarray:
         """The room now: a new (H, W, 3) uint8 array.
 
         Args:
             trail: recent (x, y, activity) positions, oldest first (episode table rows); the
                 last ``self.trail`` are drawn, fading with age.
+            came_from: the cell the pet moved from in the last tick; with ``part`` < 1 the pet
+                is drawn that far along its move (a frame inside the tick).
+            part: how far into the last tick, in [0, 1].
         """
         frame = self._background.copy()
         body = self.body
@@ -233,8 +237,12 @@ class GridFrames:
         self._paint(frame, body.toy, self._disk(0.12), (255, 255, 255))
         activity = recent[-1][2] if recent else body.activity  # the agent's, as the table has it
         pet_colour = self.activity_colours.get(activity, (40, 40, 40))
-        self._paint(frame, body.cell, self._disk(0.42), pet_colour)
-        self._paint(frame, body.cell, self._nose(tuple(body.heading)), (255, 255, 255))
+        at: tuple[float, float] = body.cell
+        if came_from is not None and part < 1.0:
+            at = (came_from[0] + part * (body.cell[0] - came_from[0]),
+                  came_from[1] + part * (body.cell[1] - came_from[1]))
+        self._paint(frame, at, self._disk(0.42), pet_colour)
+        self._paint(frame, at, self._nose(tuple(body.heading)), (255, 255, 255))
         return frame
 
     def close(self) -> None:

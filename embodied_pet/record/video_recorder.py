@@ -20,6 +20,7 @@ from embodied_pet.config import CAMERAS
 from embodied_pet.errors import check_one_of
 from embodied_pet.record.colours import activity_colours
 from embodied_pet.record.explain import HOLD_SECONDS, Explainer
+from embodied_pet.record.frame_clock import FrameClock
 from embodied_pet.record.frames import QUALITIES, GridFrames, MujocoFrames
 from embodied_pet.record.hud import HudState, draw_hud, layout
 from embodied_pet.record.video import VideoWriter, check_encoder, check_size
@@ -33,28 +34,26 @@ POSTER_NAME = "poster.png"
 
 
 def hud_state(episode: Any, thresholds: Mapping[str, Sequence[float]] | None = None,
-              explainer: Explainer | None = None, chain: bool = False) -> HudState:
-    """The HUD's content from the episode's latest table row.
+              explainer: Explainer | None = None, chain: bool = False,
+              tick: int | None = None) -> HudState:
+    """The HUD's content from the episode as it is now (after a tick, or inside one).
 
     Args:
-        episode: a runner Episode with at least one row.
+        episode: a runner Episode.
         thresholds: ``episode.thresholds``, when the caller has it at hand.
         explainer: says why (the latest conflict and adaptation) and which thresholds the needs
             just crossed.
         chain: show the active process's steps (all of them, the running ones bright).
+        tick: the tick shown; default the last one the agent ran.
     """
-    columns, row = episode.table.columns, episode.table.rows[-1]
-
-    def col(name: str) -> Any:
-        return row[columns.index(name)]
-
-    active = episode.agent.arbiter.active_process
-    process = episode.agent.processes[active] if active else None
-    tick = col("tick")
-    return HudState(needs={n: col(n) for n in episode.needs},
+    agent = episode.agent
+    active = agent.arbiter.active_process
+    process = agent.processes[active] if active else None
+    tick = max(0, agent.tick_count - 1) if tick is None else tick
+    return HudState(needs={n: agent.need(n) for n in episode.needs},
                     thresholds=episode.thresholds if thresholds is None else thresholds,
-                    active=active, step=col("step"), tick=tick, time=col("time"),
-                    activity=col("activity"),
+                    active=active, step=agent.path, tick=tick, time=episode.body.time,
+                    activity=agent.activity,
                     active_need=process.need if process is not None else None,
                     why=explainer.why(tick) if explainer is not None else "",
                     crossed=explainer.crossed(tick) if explainer is not None else {},
@@ -91,17 +90,26 @@ class Panel:
             self.source = GridFrames(body, size, top=top,
                                      activity_colours=activity_colours(episode.library))
 
-    def frame(self) -> np.ndarray:
-        """The body now, with the overlay; a new (H, W, 3) uint8 array."""
+    def frame(self, tick: int | None = None, part: float = 1.0) -> np.ndarray:
+        """The body now, with the overlay; a new (H, W, 3) uint8 array.
+
+        Args:
+            tick: the tick the frame shows (default: the last the agent ran).
+            part: how far into that tick the frame lies, in [0, 1]: the grid, which moves a
+                cell a tick, draws its pet that far from its last cell to its new one (a
+                MuJoCo frame shows the physics as it is).
+        """
         source = self.source
         if isinstance(source, GridFrames):
             x, y, a = self._xy
-            frame = source.render([(r[x], r[y], r[a])
-                                   for r in self.episode.table.rows[-source.trail:]])
+            rows = self.episode.table.rows
+            frame = source.render([(r[x], r[y], r[a]) for r in rows[-source.trail:]],
+                                  (rows[-2][x], rows[-2][y]) if len(rows) > 1 else None, part)
         else:
             frame = source.render()
         if self.hud:
-            draw_hud(frame, hud_state(self.episode, self._thresholds, self.explainer, self.chain))
+            draw_hud(frame, hud_state(self.episode, self._thresholds, self.explainer, self.chain,
+                                      tick))
         return frame
 
     def close(self) -> None:
@@ -109,17 +117,23 @@ class Panel:
 
 
 class VideoRecorder:
-    """Writes ``video.mp4`` into the run folder, one frame every ``every`` ticks, with a HUD.
+    """Writes ``video.mp4`` (and ``poster.png``) into the run folder, with a HUD.
+
+    Frames fall at true simulated times with a ``speed`` (inside the ticks: a MuJoCo body calls
+    back at every control period, the grid pet is drawn part of the way along its move), or
+    after every ``every``-th tick without one (see :class:`FrameClock`).
 
     Args:
         camera: MuJoCo camera (overview, chase, follow); ignored for the grid body.
         size: (width, height), multiples of 16.
-        fps: frames per second of the video (playback speed: ``fps * every`` ticks a second).
-        every: render a frame after every ``every``-th tick.
+        fps: frames per second of the video.
+        every: without a speed, a frame after every ``every``-th tick.
         quality: MuJoCo render preset: fast, balanced or high.
         preset: libx264 preset; crf: libx264 constant rate factor (see VideoWriter).
         threads: x264 threads; one leaves the most of a small machine to llvmpipe.
         hud: draw the heads-up overlay.
+        speed: simulated seconds per video second (1: real time), or None.
+        ticks: (A, B): record only the ticks A <= t < B.
 
     Raises:
         ValueError: an option out of range, naming the value and the allowed ones.
@@ -128,7 +142,8 @@ class VideoRecorder:
     def __init__(self, camera: str = "overview", size: tuple[int, int] = (640, 480),
                  fps: float = 30, every: int = 1, quality: str = "fast",
                  preset: str = "ultrafast", crf: int = 23, threads: int | None = 1,
-                 hud: bool = True) -> None:
+                 hud: bool = True, speed: float | None = None,
+                 ticks: tuple[int, int] | None = None) -> None:
         self.size = check_size(size)
         if isinstance(every, bool) or not isinstance(every, int) or every < 1:
             raise ValueError(f"video every must be an integer >= 1 (ticks per frame), got {every!r}")
@@ -139,38 +154,58 @@ class VideoRecorder:
         check_encoder(preset, crf, threads)
         self.camera, self.fps, self.every, self.quality = camera, fps, every, quality
         self.preset, self.crf, self.threads, self.hud = preset, crf, threads, hud
+        self.speed, self.ticks = speed, ticks
+        self.clock = FrameClock(fps, every, speed, ticks)
         self.writer: VideoWriter | None = None
         self.panel: Panel | None = None
+        self._episode: Any = None
         self._poster: Path | None = None
         self._poster_at = 0
-        self._ticks = 0
+        self._tick_start = 0.0
         self._latest: np.ndarray | None = None
 
     # -- the Recorder protocol ----------------------------------------------------------------
     def start(self, episode: Any, folder: Any) -> None:
         """Opens the frame source for the episode's body and the writer at the run folder."""
-        self.panel = panel = Panel(episode, self.size, self.camera, self.quality, self.hud,
-                                   HOLD_SECONDS * self.fps * self.every)
+        body = episode.body
+        self.clock = FrameClock(self.fps, self.every, self.speed, self.ticks)
+        length = body.tick_seconds
+        hold = HOLD_SECONDS * self.clock.ticks_per_video_second(length)
+        self.panel = panel = Panel(episode, self.size, self.camera, self.quality, self.hud, hold)
         try:
             self.writer = VideoWriter(folder.file(VIDEO_NAME), self.size, self.fps,
                                       preset=self.preset, crf=self.crf, threads=self.threads)
         except BaseException:
             panel.close()
             raise
-        self._ticks = 0
-        self._latest = None
-        self._poster_at = (-(-episode.config["ticks"] // self.every)) // 2  # a frame index
+        self._episode, self._latest = episode, None
+        self._tick_start = body.time
+        self._poster_at = self.clock.frames(episode.config["ticks"], length) // 2
         self._poster = Path(folder.file(POSTER_NAME))
+        if self.speed is not None and hasattr(body, "watch_periods"):
+            body.watch_periods(self._on_period)
+
+    def _on_period(self) -> None:
+        """Inside a tick (MuJoCo): the frames whose simulated time the physics has reached."""
+        ep = self._episode
+        body = ep.body
+        tick = ep.agent.tick_count
+        for _ in self.clock.due(tick, self._tick_start, body.time, body.tick_seconds):
+            self._write(self.panel.frame(tick))  # type: ignore[union-attr]
 
     def on_tick(self, episode: Any) -> None:
-        """Renders, overlays and queues a frame after every ``every``-th tick."""
-        self._ticks += 1
-        if (self._ticks - 1) % self.every:
-            return
-        assert self.panel is not None and self.writer is not None, "start() first"
-        frame = self.panel.frame()
+        """After a tick: its frames (all of them for the grid; without a speed, the tick's)."""
+        body = episode.body
+        tick = episode.agent.tick_count - 1
+        if self.speed is None or not hasattr(body, "watch_periods"):
+            for part in self.clock.due(tick, self._tick_start, body.time, body.tick_seconds):
+                self._write(self.panel.frame(tick, part))  # type: ignore[union-attr]
+        self._tick_start = body.time
+
+    def _write(self, frame: np.ndarray) -> None:
+        assert self.writer is not None, "start() first"
         if self.writer.frames == self._poster_at:
-            write_png(frame, self._poster)
+            write_png(frame, self._poster)  # type: ignore[arg-type]
         self.writer.write(frame)
         self._latest = frame
 
@@ -207,6 +242,8 @@ class VideoRecorder:
         return self.writer.frames if self.writer is not None else 0
 
     def _close_source(self) -> None:
+        if self._episode is not None and hasattr(self._episode.body, "watch_periods"):
+            self._episode.body.watch_periods(None)
         if self.panel is not None:
             self.panel.close()
             self.panel = None

@@ -20,7 +20,8 @@ def compared(tmp_path_factory):
 def test_compare_writes_one_two_panel_video_and_both_episodes(compared):
     cfg, out = compared
     frames, _ = imageio_ffmpeg.count_frames_and_secs(str(out / "compare.mp4"))
-    assert frames == cfg["ticks"]
+    rec = cfg["record"]  # the default playback speed: frames at their simulated times
+    assert frames == round(cfg["ticks"] * cfg["mujoco"]["tick_seconds"] * rec["fps"] / rec["speed"])
     meta = next(imageio_ffmpeg.read_frames(str(out / "compare.mp4")))
     assert tuple(meta["size"]) == (640, 240)
     for body in ("grid", "mujoco"):

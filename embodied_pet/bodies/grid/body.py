@@ -89,6 +89,11 @@ class GridBody:
     def time(self) -> float:
         return self.tick_count * self.time_step
 
+    @property
+    def tick_seconds(self) -> float:
+        """Time per tick (the grid's unit: one tick is one time step)."""
+        return self.time_step
+
     def tick(self) -> None:
         """Execute the initiated movement, then eat, play, update needs and the sensory memory."""
         moved = self._move()

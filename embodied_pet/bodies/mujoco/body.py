@@ -155,6 +155,16 @@ class MujocoBody:
     def time(self) -> float:
         return float(self._d.time)
 
+    @property
+    def tick_seconds(self) -> float:
+        """Simulated seconds per tick."""
+        return self.settings.tick_seconds
+
+    def watch_periods(self, watcher: Callable[[], None] | None) -> None:
+        """Call ``watcher`` after every control period inside a tick (frames at their true
+        simulated times); None stops."""
+        self.drive.on_period = watcher
+
     def tick(self) -> None:
         """Drive for one tick, then charge, play, update needs and the sensory memory."""
         s = self.settings
