@@ -1,4 +1,4 @@
-"""Benchmark: the video pipeline's frames per second against raw mujoco.Renderer.render() (aim >= 0.9).
+"""Benchmark: the video pipeline's frames per second against raw mujoco.Renderer.render() (aim >= 0.95).
 
 Replays the states of a real MuJoCo episode (its table rows give the HUD) and measures, in one
 run with interleaved repeats (the machine's speed drifts):
@@ -7,7 +7,9 @@ run with interleaved repeats (the machine's speed drifts):
 - pipeline: what VideoRecorder does per frame (render, draw the HUD, queue for the H.264 encoder
   thread), timed up to the closed mp4, at the same size, camera and quality;
 - the raw rate of every quality preset at 640x480 and 320x240, and the HUD's cost per frame;
-- a real episode's ticks per second with and without a VideoRecorder.
+- a real episode's ticks per second with and without a VideoRecorder;
+- the showcase's wall time: ``embodied-pet run`` with its defaults (2000 MuJoCo ticks, video at
+  the default playback speed, the rerun recording, the figures), as a user runs it.
 
 Usage: python scripts/bench_render.py [--backend egl|osmesa] [--frames N] [--repeats R]
        [--size 640x480] [--camera overview] [--quality fast] [--encoders ultrafast:1,veryfast]
@@ -102,7 +104,9 @@ def pipeline_vs_raw(ep: Any, states: list[Any], huds: list[Any], size: tuple[int
                 writer = VideoWriter(Path(tmp) / "bench.mp4", size, 30, preset=preset,
                                      threads=threads)
                 start = time.perf_counter()
-                replay(ep, states, lambda i, w=writer: w.write(draw_hud(frames.render(), huds[i])))
+                # as VideoRecorder does: the encoder thread draws the HUD before it encodes
+                replay(ep, states, lambda i, w=writer: w.write(
+                    frames.render(), lambda img, h=huds[i]: draw_hud(img, h)))
                 writer.close()
                 pipe[(preset, threads)].append(len(states) / (time.perf_counter() - start))
                 pipe_cpu[(preset, threads)].append((cpu_seconds() - cpu) / len(states) * 1e3)
@@ -125,7 +129,7 @@ def pipeline_vs_raw(ep: Any, states: list[Any], huds: list[Any], size: tuple[int
         print(f"  pipeline {label:24s}: {statistics.median(rates):6.1f} fps "
               f"[{' '.join(f'{v:.0f}' for v in rates)}]  ratio {ratio:.2f} "
               f"[{' '.join(f'{v:.2f}' for v in ratios)}] "
-              f"{'>= 0.90 met' if ratio >= 0.9 else 'below the 0.90 target'}")
+              f"{'>= 0.95 met' if ratio >= 0.95 else 'below the 0.95 aim'}")
         cpu = statistics.median(pipe_cpu[(preset, threads)])
         print(f"    CPU (python + llvmpipe + ffmpeg): {cpu:.1f} ms/frame; CPU-bound ratio "
               f"{statistics.median(raw_cpu) / cpu:.2f} (what a saturated machine would give)")
@@ -180,6 +184,18 @@ def episode_rates(ticks: int, size: tuple[int, int], repeats: int) -> None:
           f"(ratio {statistics.median(on) / statistics.median(off):.2f})")
 
 
+def showcase_seconds() -> float:
+    """Wall time of ``embodied-pet run`` with its defaults, in a fresh process."""
+    import subprocess
+    import sys
+
+    with tempfile.TemporaryDirectory(prefix="bench_showcase.") as tmp:
+        start = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "embodied_pet.cli", "run", "--quiet", "--out",
+                        str(Path(tmp) / "run")], check=True, stdout=subprocess.DEVNULL)
+        return time.perf_counter() - start
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     p.add_argument("--backend", choices=gl.BACKENDS, default=None, help="default: MUJOCO_GL or auto")
@@ -193,6 +209,7 @@ def main() -> None:
                         "the VideoRecorder's)")
     p.add_argument("--no-presets", action="store_true", help="skip the per-quality table")
     p.add_argument("--no-episode", action="store_true", help="skip the real-episode rates")
+    p.add_argument("--no-showcase", action="store_true", help="skip timing the showcase run")
     args = p.parse_args()
     size = tuple(int(v) for v in args.size.lower().split("x"))
     start = time.perf_counter()
@@ -209,6 +226,9 @@ def main() -> None:
         presets(ep, states[: max(20, args.frames // 3)], max(1, args.repeats // 2))
     if not args.no_episode:
         episode_rates(args.frames, size, max(1, args.repeats // 2))  # type: ignore[arg-type]
+    if not args.no_showcase:
+        print(f"showcase (embodied-pet run, defaults): {showcase_seconds():.1f} s wall "
+              "(aim: within 60 s on 2 cores)")
     print(f"load average at the end {os.getloadavg()[0]:.1f}")
 
 

@@ -21,6 +21,7 @@ import numpy as np
 from embodied_pet import runner
 from embodied_pet.record.explain import HOLD_SECONDS
 from embodied_pet.record.frame_clock import FrameClock
+from embodied_pet.record.hud import draw_hud
 from embodied_pet.record.run_folder import RunFolder
 from embodied_pet.record.video import VideoWriter
 from embodied_pet.record.video_recorder import POSTER_NAME, Panel, write_png
@@ -94,11 +95,18 @@ def compare(cfg: dict[str, Any], out: str | Path, size: tuple[int, int] = (640, 
 
             def draw(tick: int, parts: list[float]) -> None:
                 for part in parts:
-                    frame = np.hstack([panels["grid"].frame(tick, part),
-                                       panels["mujoco"].frame(tick)])
-                    if writer.frames == poster[0]:  # type: ignore[union-attr]
-                        write_png(frame, poster[1])
-                    writer.write(frame)  # type: ignore[union-attr]
+                    (left, hud_l), (right, hud_r) = (panels["grid"].picture(tick, part),
+                                                     panels["mujoco"].picture(tick))
+                    save = writer.frames == poster[0]  # type: ignore[union-attr]
+
+                    def finish(image: np.ndarray, a: Any = hud_l, b: Any = hud_r,
+                               save: bool = save) -> None:  # in the encoder thread
+                        draw_hud(image[:, :size[0]], a)
+                        draw_hud(image[:, size[0]:], b)
+                        if save:
+                            write_png(image, poster[1])
+
+                    writer.write(np.hstack([left, right]), finish)  # type: ignore[union-attr]
 
             if clock.speed is not None:
                 mujoco.body.watch_periods(lambda: draw(

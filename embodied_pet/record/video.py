@@ -21,6 +21,7 @@ import threading
 import uuid
 from pathlib import Path
 from types import TracebackType
+from collections.abc import Callable
 from typing import Any, Self
 
 import numpy as np
@@ -34,12 +35,32 @@ ENCODER_NICE = 10
 MACRO_BLOCK = 16
 """Width and height must be multiples of this (H.264 macroblocks; no silent rescaling)."""
 
-BT709_FILTER = ("scale=out_color_matrix=bt709:out_range=tv,"
+BT709_FILTER = ("scale=out_color_matrix=bt709:out_range=tv:flags=fast_bilinear,"
                 "setparams=color_primaries=bt709:color_trc=bt709:colorspace=bt709:range=tv")
 """RGB to limited-range YUV with the BT.709 matrix, tagged so (in ffmpeg 9 a frame's own colour
-properties win over the -color_* output options, so the filter sets them)."""
+properties win over the -color_* output options, so the filter sets them). The frames are not
+resized, so the cheapest scaler only affects the chroma's halving: 2.6 -> 1.7 ms of CPU a
+640x480 frame with x264's look-ahead off (measured with scripts/bench_render.py)."""
 
 _STOP = object()
+
+
+def _yield_cpu(tid: int) -> None:
+    """Let thread ``tid`` (and what it starts) run only when the CPU is otherwise idle: Linux's
+    SCHED_IDLE, else a lower priority (``ENCODER_NICE``)."""
+    idle = getattr(os, "SCHED_IDLE", None)
+    try:
+        if idle is not None:
+            os.sched_setscheduler(tid, idle, os.sched_param(0))
+            return
+    except OSError:
+        pass
+    if hasattr(os, "setpriority"):
+        try:
+            nice = os.getpriority(os.PRIO_PROCESS, tid) + ENCODER_NICE
+            os.setpriority(os.PRIO_PROCESS, tid, min(19, nice))
+        except OSError:
+            pass
 
 
 class _Abort(BaseException):
@@ -118,7 +139,7 @@ class VideoWriter:
         gop = max(1, round(fps))  # a keyframe every second of video
         params = ["-preset", preset, "-crf", str(crf), "-vf", BT709_FILTER,
                   "-g", str(gop), "-keyint_min", str(gop), "-sc_threshold", "0",
-                  "-movflags", "+faststart"]
+                  "-x264-params", "rc-lookahead=0", "-movflags", "+faststart"]
         if threads is not None:
             params += ["-threads", str(threads)]
         self.path = Path(path)
@@ -147,15 +168,9 @@ class VideoWriter:
     def _encode(self, started: threading.Event) -> None:
         gen = self._gen
         try:
-            # Encoding yields to rendering: ffmpeg, started from this thread, inherits a lower
-            # priority, so on a busy machine it takes the cycles the renderer leaves idle.
-            if hasattr(os, "setpriority"):
-                try:
-                    tid = threading.get_native_id()
-                    nice = os.getpriority(os.PRIO_PROCESS, tid) + ENCODER_NICE
-                    os.setpriority(os.PRIO_PROCESS, tid, min(19, nice))
-                except OSError:
-                    pass
+            # Encoding yields to rendering: ffmpeg, started from this thread, inherits its
+            # scheduling, so on a busy machine it takes the cycles the renderer leaves idle.
+            _yield_cpu(threading.get_native_id())
             gen.send(None)  # starts ffmpeg
         except BaseException as err:  # noqa: BLE001 - re-raised in the caller
             self._error = err
@@ -163,12 +178,15 @@ class VideoWriter:
         finally:
             started.set()
         while True:
-            frame = self._queue.get()
-            if frame is _STOP:
+            item = self._queue.get()
+            if item is _STOP:
                 break
             if self._error is not None or self._aborting:
                 continue  # keep draining so that write() never blocks on a dead encoder
+            frame, finish = item
             try:
+                if finish is not None:
+                    finish(frame)
                 gen.send(frame)
             except BaseException as err:  # noqa: BLE001 - re-raised in the caller
                 self._error = err
@@ -183,10 +201,15 @@ class VideoWriter:
             self._error = self._error or err
 
     # -- the caller's side --------------------------------------------------------------------
-    def write(self, frame: np.ndarray) -> None:
+    def write(self, frame: np.ndarray, finish: Callable[[np.ndarray], Any] | None = None) -> None:
         """Queues one (height, width, 3) uint8 RGB frame; blocks while the queue is full.
 
         The writer keeps a reference until the frame is encoded: do not modify it afterwards.
+
+        Args:
+            frame: the frame.
+            finish: done to the frame in the encoder thread just before it is encoded (an
+                overlay drawn there costs the renderer nothing).
 
         Raises:
             ValueError: the frame's shape or dtype does not match the video.
@@ -200,7 +223,7 @@ class VideoWriter:
         if frame.shape != self._shape or frame.dtype != np.uint8:
             raise ValueError(f"video frame must be {self._shape} uint8, got {frame.shape} "
                              f"{frame.dtype}; render at the writer's size {self.size}")
-        self._queue.put(np.ascontiguousarray(frame))
+        self._queue.put((np.ascontiguousarray(frame), finish))
         self.frames += 1
 
     def close(self) -> Path:

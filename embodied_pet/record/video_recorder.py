@@ -99,6 +99,15 @@ class Panel:
                 cell a tick, draws its pet that far from its last cell to its new one (a
                 MuJoCo frame shows the physics as it is).
         """
+        frame, state = self.picture(tick, part)
+        if state is not None:
+            draw_hud(frame, state)
+        return frame
+
+    def picture(self, tick: int | None = None,
+                part: float = 1.0) -> tuple[np.ndarray, HudState | None]:
+        """The body's frame and the overlay's content (None without a HUD), not yet drawn:
+        the video writer draws it in its own thread (see :meth:`frame`)."""
         source = self.source
         if isinstance(source, GridFrames):
             x, y, a = self._xy
@@ -107,10 +116,9 @@ class Panel:
                                   (rows[-2][x], rows[-2][y]) if len(rows) > 1 else None, part)
         else:
             frame = source.render()
-        if self.hud:
-            draw_hud(frame, hud_state(self.episode, self._thresholds, self.explainer, self.chain,
-                                      tick))
-        return frame
+        if not self.hud:
+            return frame, None
+        return frame, hud_state(self.episode, self._thresholds, self.explainer, self.chain, tick)
 
     def close(self) -> None:
         self.source.close()
@@ -191,7 +199,7 @@ class VideoRecorder:
         body = ep.body
         tick = ep.agent.tick_count
         for _ in self.clock.due(tick, self._tick_start, body.time, body.tick_seconds):
-            self._write(self.panel.frame(tick))  # type: ignore[union-attr]
+            self._write(*self.panel.picture(tick))  # type: ignore[union-attr]
 
     def on_tick(self, episode: Any) -> None:
         """After a tick: its frames (all of them for the grid; without a speed, the tick's)."""
@@ -199,14 +207,21 @@ class VideoRecorder:
         tick = episode.agent.tick_count - 1
         if self.speed is None or not hasattr(body, "watch_periods"):
             for part in self.clock.due(tick, self._tick_start, body.time, body.tick_seconds):
-                self._write(self.panel.frame(tick, part))  # type: ignore[union-attr]
+                self._write(*self.panel.picture(tick, part))  # type: ignore[union-attr]
         self._tick_start = body.time
 
-    def _write(self, frame: np.ndarray) -> None:
+    def _write(self, frame: np.ndarray, state: HudState | None) -> None:
+        """Queue a frame; the encoder thread draws its overlay (and saves the poster)."""
         assert self.writer is not None, "start() first"
-        if self.writer.frames == self._poster_at:
-            write_png(frame, self._poster)  # type: ignore[arg-type]
-        self.writer.write(frame)
+        poster = self._poster if self.writer.frames == self._poster_at else None
+
+        def finish(image: np.ndarray) -> None:
+            if state is not None:
+                draw_hud(image, state)
+            if poster is not None:
+                write_png(image, poster)
+
+        self.writer.write(frame, finish)
         self._latest = frame
 
     def finish(self, episode: Any) -> None:
@@ -229,7 +244,8 @@ class VideoRecorder:
 
     # -- helpers ------------------------------------------------------------------------------
     def latest_frame(self) -> np.ndarray | None:
-        """The last frame queued for the video, HUD included; None before the first.
+        """The last frame queued for the video (its HUD drawn once the encoder reaches it);
+        None before the first.
 
         A frame source for other recorders (rerun images): treat it as read-only, the encoder
         may still be reading it.

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import math
 import csv
 import json
+import math
 import os
 import re
 import shutil
@@ -19,9 +19,9 @@ import numpy as np
 import pytest
 
 from embodied_pet import config, runner
-from embodied_pet.record.run_folder import RunFolder
 from embodied_pet.record.explain import event_text
 from embodied_pet.record.rerun_log import RerunRecorder, recording_id
+from embodied_pet.record.run_folder import RunFolder
 
 RERUN = shutil.which("rerun") or str(Path(sys.executable).parent / "rerun")
 CLI_ENV = {**os.environ, "CI": "1"}  # the CLI skips its first-use analytics notice on CI

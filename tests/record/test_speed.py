@@ -24,10 +24,10 @@ class Watched(VideoRecorder):
 
     poses: list[tuple[float, float, float]]
 
-    def _write(self, frame: np.ndarray) -> None:
+    def _write(self, frame: np.ndarray, state) -> None:
         x, y, _, _ = self._episode.body.pose()
         self.poses.append((self._episode.body.time, x, y))
-        super()._write(frame)
+        super()._write(frame, state)
 
 
 def test_a_real_time_clip_has_its_frames_and_the_pet_moves_little_between_them(tmp_path):
