@@ -106,7 +106,7 @@ def pipeline_vs_raw(ep: Any, states: list[Any], huds: list[Any], size: tuple[int
                 start = time.perf_counter()
                 # as VideoRecorder does: the encoder thread draws the HUD before it encodes
                 replay(ep, states, lambda i, w=writer: w.write(
-                    frames.render(), lambda img, h=huds[i]: draw_hud(img, h)))
+                    frames.render(), lambda image, hud=huds[i]: draw_hud(image, hud)))
                 writer.close()
                 pipe[(preset, threads)].append(len(states) / (time.perf_counter() - start))
                 pipe_cpu[(preset, threads)].append((cpu_seconds() - cpu) / len(states) * 1e3)

@@ -25,8 +25,8 @@ from pathlib import Path
 from typing import Any
 
 from embodied_pet import config, runner
-from embodied_pet.record.run_folder import RunFolder
 from embodied_pet.record.rerun_log import RerunRecorder
+from embodied_pet.record.run_folder import RunFolder
 
 
 def episode(cfg: dict[str, Any], record: bool, out: Path) -> dict[str, float]:
