@@ -77,6 +77,9 @@ def _add_run_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--trace", choices=config_mod.TRACE_MODES,
                    help="what trace.jsonl records: full (default), summary (no anticipation "
                         "and step_entered events) or off")
+    p.add_argument("--fault", action="append", metavar="NAME@TICK",
+                   help="inject a fault into the MuJoCo pet at a tick (repeatable): push, flip, "
+                        "nan, dock_off, ball_stuck, odor_noise, wheel_slip (see the README)")
     p.add_argument("--keep-failed", action="store_true",
                    help="keep a failed run's partial folder as <out>.failed/ with the trace so "
                         "far and failure.json")
@@ -124,7 +127,7 @@ def _add_compare_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     _add_debug(p)
     p.set_defaults(body=None, play_off=None, trace=None, no_video=False, no_rerun=True,
-                   rerun_images=False)
+                   rerun_images=False, fault=None)
 
 
 def _add_validate_options(p: argparse.ArgumentParser) -> None:
@@ -170,6 +173,15 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
         cfg["arbiter"]["play_off"] = args.play_off
     if args.trace is not None:
         cfg["trace"] = args.trace
+    if getattr(args, "fault", None):
+        from embodied_pet.bodies.mujoco.faults import parse
+
+        if cfg["body"] != "mujoco":
+            raise ConfigError(f"--fault applies to the MuJoCo pet; the body is {cfg['body']!r}")
+        try:
+            cfg["mujoco"]["faults"] = [list(parse(f)) for f in args.fault]
+        except ValueError as exc:
+            raise ConfigError(str(exc)) from None
     rec = cfg["record"]
     if args.no_video:
         rec["video"] = False
@@ -217,7 +229,7 @@ def _select_gl(cfg: dict[str, Any]) -> None:
 
         info = gl.select(rec["gl"], probe=renders)
         if renders:
-            print(f"rendering with {info.backend}: {info.renderer}", file=sys.stderr)
+            print(f"rendering with {info.backend}: {info.renderer}")
 
 
 def _explain(args: argparse.Namespace) -> int:

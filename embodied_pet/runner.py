@@ -77,6 +77,8 @@ def build(cfg: dict[str, Any], record_trace: bool = True, table_sink: IO[str] | 
     body = make_body(cfg)
     library.check(body.primitives, body.need_names, cfg["body"])
     trace = make_trace(cfg, record_trace, trace_sink)
+    if hasattr(body, "report") and trace.enabled:  # the body's watchdogs and faults
+        body.report = lambda kind, fields: trace.emit(kind, **fields)
     agent = make_agent(cfg, library, body, trace)
     table = EpisodeTable(columns(library.needs, [p.name for p in library.processes],
                                  body.extra_columns), sink=table_sink)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import Any, ClassVar
 
 import pytest
 
@@ -26,7 +26,7 @@ class ScriptedBody:
 
     MAX_READS_PER_TICK = 10_000
 
-    SPECS = {
+    SPECS: ClassVar[dict[str, PrimitiveSpec]] = {
         "s_amp": PrimitiveSpec("s_amp", "Amplitude", "a level"),
         "s_chg": PrimitiveSpec("s_chg", "Change", "a change"),
         "s_vec": PrimitiveSpec("s_vec", "Vector", "a direction"),

@@ -13,7 +13,7 @@ from embodied_pet.config import defaults, validate
 
 def cli(*args, cwd=None):
     return subprocess.run([sys.executable, "-m", "embodied_pet.cli", *args], capture_output=True,
-                          text=True, cwd=cwd)
+                          text=True, cwd=cwd, check=False)
 
 
 def test_a_grid_run_writes_every_artifact(tmp_path):
@@ -57,7 +57,8 @@ def test_an_unknown_gl_backend_exits_2_listing_the_valid_ones_and_writes_nothing
     out = tmp_path / "run"
     env = {**os.environ, "MUJOCO_GL": "bogus"}
     res = subprocess.run([sys.executable, "-m", "embodied_pet.cli", "run", "--ticks", "5",
-                          "--out", str(out)], capture_output=True, text=True, env=env, cwd=tmp_path)
+                          "--out", str(out)], capture_output=True, text=True, env=env, cwd=tmp_path,
+                         check=False)
     assert res.returncode == 2
     assert "egl" in res.stderr and "osmesa" in res.stderr and "Traceback" not in res.stderr
     assert not out.exists() and not list(tmp_path.rglob("*.mp4"))

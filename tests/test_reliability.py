@@ -283,3 +283,80 @@ print(codes)
     assert res.stdout.strip().splitlines()[-1] == "[0, 0, 0]", res.stderr
     for name in "abc":
         assert (tmp_path / name / "video.mp4").stat().st_size > 0
+
+
+# -- watchdogs and faults (the MuJoCo pet) ------------------------------------------------------
+
+MUJOCO = ("run", "--quiet", "--no-video", "--no-rerun")
+
+
+def test_a_tipped_pet_stops_the_run_with_exit_3_naming_the_tick_and_a_watchdog_event(tmp_path):
+    out = tmp_path / "run"
+    res = cli(*MUJOCO, "--ticks", "60", "--fault", "flip@30", "--keep-failed", "--out", str(out))
+    assert res.returncode == 3
+    line = res.stderr.strip().splitlines()[-1]
+    assert "the pet tipped over" in line and "at tick 30 (sim time 15.5" in line
+    events = [json.loads(x) for x in (tmp_path / "run.failed" / "trace.jsonl").read_text()
+              .splitlines()]
+    fault = next(e for e in events if e["kind"] == "fault")
+    watch = next(e for e in events if e["kind"] == "watchdog")
+    assert fault["fault"] == "flip" and fault["tick"] == 30
+    assert watch["check"] == "tipped_over" and watch["tick"] == 30 and watch["value"] < 0.5
+    assert json.loads((tmp_path / "run.failed" / "failure.json").read_text())["tick"] == 30
+
+
+def test_with_the_report_policy_a_watchdog_is_an_event_and_the_run_goes_on(tmp_path):
+    cfg = config.validate({**config.defaults(), "ticks": 60,
+                           "mujoco": {**config.defaults()["mujoco"], "watchdog": "report",
+                                      "faults": [["flip", 30]]}})
+    ep = runner.simulate(cfg)
+    watch = [e for e in ep.trace.events if e["kind"] == "watchdog"]
+    assert len(watch) == 1 and watch[0]["check"] == "tipped_over"  # reported once, as it began
+    assert ep.agent.tick_count == 60
+
+
+@pytest.mark.parametrize("fault", ["push", "dock_off", "ball_stuck", "odor_noise", "wheel_slip"])
+def test_a_fault_the_pet_survives_is_a_trace_event_and_the_run_finishes(fault):
+    cfg = config.validate({**config.defaults(), "ticks": 200, "seed": 1,
+                           "mujoco": {**config.defaults()["mujoco"], "faults": [[fault, 50]]}})
+    ep = runner.simulate(cfg)
+    (event,) = [e for e in ep.trace.events if e["kind"] == "fault"]
+    assert event["fault"] == fault and event["tick"] == 50 and event["detail"]
+    assert max(ep.table.column("hunger")) < 1.0
+
+
+def test_a_dock_that_goes_dark_no_longer_charges_nor_smells():
+    cfg = config.validate({**config.defaults(), "ticks": 1, "seed": 0,
+                           "mujoco": {**config.defaults()["mujoco"], "faults": [["dock_off", 0]]}})
+    ep = runner.build(cfg)
+    before = list(ep.body._docks)
+    runner.step(ep)
+    assert len(ep.body._docks) == len(before) - 1
+
+
+@pytest.mark.parametrize("args,says", [
+    (["--fault", "meteor@10"], "--fault must be NAME@TICK with NAME one of"),
+    (["--fault", "push"], "--fault must be NAME@TICK"),
+    (["--body", "grid", "--fault", "push@3"], "--fault applies to the MuJoCo pet"),
+])
+def test_a_bad_fault_exits_2(tmp_path, args, says):
+    res = cli(*MUJOCO, "--ticks", "5", "--out", str(tmp_path / "run"), *args)
+    assert res.returncode == EXIT_BAD_INPUT and says in one_line(res)
+
+
+def test_a_tick_longer_than_the_bound_exits_2(tmp_path):
+    cfg = tmp_path / "c.json"
+    cfg.write_text('{"mujoco": {"tick_seconds": 1000000.0}}')
+    res = cli(*MUJOCO, "--config", str(cfg), "--out", str(tmp_path / "run"))
+    assert res.returncode == EXIT_BAD_INPUT and "tick_seconds must be at most 10 s" in one_line(res)
+
+
+def test_an_empty_battery_stops_the_motors_not_the_run():
+    cfg = config.validate({**config.defaults(), "ticks": 30,
+                           "mujoco": {**config.defaults()["mujoco"], "start": "room",
+                                      "battery": {**config.defaults()["mujoco"]["battery"],
+                                                  "initial_soc": 0.0}}})
+    ep = runner.simulate(cfg)
+    xs, ys = ep.table.column("x"), ep.table.column("y")
+    assert max(xs) - min(xs) < 0.02 and max(ys) - min(ys) < 0.02  # it cannot move
+    assert [e["check"] for e in ep.trace.events if e["kind"] == "watchdog"] == ["battery_empty"]

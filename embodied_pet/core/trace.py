@@ -20,6 +20,8 @@ kind                   fields
 ``conflict``           process, path, step, source, expected, observed
 ``adaptation``         process, path, step, action, detail (``assign_goal``,
                        ``reassign_goal``, ``recompose``, ``retry``, ``replan``)
+``watchdog``           check, what, value, message (a body's check failed: see its watchdogs)
+``fault``              fault, detail (a fault injected into the body)
 =====================  ==========================================================================
 
 ``path`` is the active step path, e.g. ``hunger/S0/S1/S2/S3``. Values are JSON numbers, lists (a
@@ -52,6 +54,8 @@ EVENT_KINDS = (
     "anticipation",
     "conflict",
     "adaptation",
+    "watchdog",
+    "fault",
 )
 
 

@@ -28,6 +28,7 @@ import numpy as np
 
 from embodied_pet import config as config_mod
 from embodied_pet.bodies.factory import make_body
+from embodied_pet.bodies.mujoco.watchdog import UPRIGHT_MIN
 from embodied_pet.config import BODIES, CAMERAS
 from embodied_pet.core.conditions import Tolerance
 from embodied_pet.core.needs import DerivedNeeds
@@ -44,8 +45,9 @@ TASKS = ("forage",)
 REST_LEVEL = 0.0
 """Every need's rest level: the drive counts how far the needs are above it."""
 
-TIPPED = 0.5
-"""The pet has tipped over when ``physics.upright()`` (cos of its tilt) falls below this."""
+TIPPED = UPRIGHT_MIN
+"""The pet has tipped over when ``physics.upright()`` (cos of its tilt) falls below this (the
+MuJoCo body's watchdog threshold)."""
 
 SEED_BOUND = 2**31 - 1
 """Episode seeds drawn from an env's random generator lie in [0, SEED_BOUND)."""
@@ -87,6 +89,7 @@ def task_config(config: Mapping[str, Any] | str | Path | None = None, *, body: s
         assert name is not None
     cfg = job_config(cfg, body, name, cfg["seed"] if seed is None else seed,
                      cfg["ticks"] if ticks is None else ticks)
+    cfg["mujoco"]["watchdog"] = "report"  # the episode terminates instead (see ``_end``)
     return config_mod.validate(cfg)
 
 

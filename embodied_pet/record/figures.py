@@ -8,6 +8,7 @@ from array import array
 from collections import Counter
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 import numpy as np
@@ -54,6 +55,10 @@ PLOT_POINTS = 2000
 """A need line is drawn from at most about twice this many points (its min and max per bucket),
 so the figure of a long episode costs no more memory than a short one's and looks the same."""
 
+_RC: dict[Any, Any] = {"agg.path.chunksize": 200}
+"""Agg rasterises a line in runs of this many vertices: a dense zigzag (a need cycling many
+times across the figure) otherwise holds a cell per pixel it crosses, tens of MB at once."""
+
 
 def envelope(t: Sequence[float], v: Sequence[float],
              buckets: int = PLOT_POINTS) -> tuple[np.ndarray, np.ndarray]:
@@ -91,6 +96,12 @@ def fig4_needs(series: Series, thresholds: Mapping[str, Sequence[float]], path: 
         series: ``tick``, each need and ``<process>_active`` over the episode.
         processes: (process, need, activity) of each process, in the table's order.
     """
+    with plt.rc_context(_RC):
+        _draw_fig4(series, thresholds, path, title, processes)
+
+
+def _draw_fig4(series: Series, thresholds: Mapping[str, Sequence[float]], path: Path,
+               title: str, processes: Sequence[tuple[str, str, str]]) -> None:
     t = series["tick"]
     needs = list(dict.fromkeys(need for _, need, _ in processes))
     fig, axes = plt.subplots(1 + len(processes), 1, figsize=(10, 4 + len(processes)),

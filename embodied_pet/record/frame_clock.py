@@ -57,7 +57,7 @@ class FrameClock:
         if self._start is None:
             self._start = start
         end = start + length
-        out = []
+        out: list[float] = []
         while True:
             t = self._start + self._next * self.step
             if t > now + 1e-9 or t >= end - 1e-9:  # the frame at the tick's end is the next's

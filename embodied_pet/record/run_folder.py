@@ -113,7 +113,7 @@ class _Lock:
 def sweep(parent: Path) -> list[Path]:
     """Remove the temporary run folders and the run locks in ``parent`` whose owner is no
     longer alive (nobody holds their lock)."""
-    removed = []
+    removed: list[Path] = []
     try:
         entries = [p for p in parent.iterdir() if p.name.startswith(".")]
     except OSError:

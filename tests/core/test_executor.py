@@ -136,7 +136,7 @@ def test_consecutive_motor_anticipations_form_one_movement_per_tick(body, drive)
             b.values["s_chg"] = Change(1)
 
     body.on_tick = finish
-    done, ticks = drive(Executor(body, Trace()).run(step), body)
+    done, _ = drive(Executor(body, Trace()).run(step), body)
     assert done is True
     assert body.movements == [("m_a", "m_b"), ("m_a",)]
 

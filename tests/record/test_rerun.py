@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import itertools
 import json
 import math
 import os
@@ -30,7 +31,8 @@ TICKS = {"mujoco": 120, "grid": 200}
 
 
 def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([RERUN, *args], capture_output=True, text=True, env=CLI_ENV, timeout=120)
+    return subprocess.run([RERUN, *args], capture_output=True, text=True, env=CLI_ENV, timeout=120,
+                          check=False)
 
 
 def rerun_cli(*args: str) -> str:
@@ -162,7 +164,7 @@ def test_recording_carries_a_default_blueprint(run: Recorded) -> None:
 
 def test_step_log_has_a_row_for_each_change_of_the_step_path(run: Recorded) -> None:
     steps = run.steps
-    changes = 1 + sum(a != b for a, b in zip(steps, steps[1:], strict=False))
+    changes = 1 + sum(a != b for a, b in itertools.pairwise(steps))
     logged = run.log_rows("/log/steps")
     assert len(logged) == changes
     assert logged[0][1] == (steps[0] or "(no active process)")

@@ -10,7 +10,9 @@ agent moved along its axis, 0 when that axis was blocked.
 from __future__ import annotations
 
 import random
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from typing import Any
 
 from embodied_pet.bodies.grid.world import Cell, GridLayout, GridWorld
@@ -72,11 +74,11 @@ class GridBody:
         self._p1 = Amplitude(self._food_smell())
         self._p2 = change_of(0.0)
         self._cache: dict[str, Any] = {}
-        functions = {
+        functions: dict[str, Callable[[], Any]] = {
             "p1": lambda: self._p1, "p2": lambda: self._p2,
             "p7": self._food_direction, "p8": lambda: _VECTORS[self.heading],
             "p9": self._toy_direction,
-            **{s: (lambda s=s: self._results[s]) for s in _AXIS},
+            **{s: partial(self._results.__getitem__, s) for s in _AXIS},  # updated in place
         }
         initiators = {s: (lambda a=a: self._initiate(a)) for s, a in _AXIS.items()}
         self.primitives: dict[str, Primitive] = bind(PRIMITIVES, functions, initiators)

@@ -34,9 +34,10 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from embodied_pet.bodies.mujoco import odor
+from embodied_pet.bodies.mujoco import odor, watchdog
 from embodied_pet.bodies.mujoco.battery import Battery
 from embodied_pet.bodies.mujoco.controller import Drive, heading_of
+from embodied_pet.bodies.mujoco.faults import Faults
 from embodied_pet.bodies.mujoco.models import RoomSpec, build_scene, room_variant
 from embodied_pet.bodies.mujoco.physics import PetPhysics
 from embodied_pet.bodies.mujoco.settings import MujocoSettings
@@ -49,8 +50,6 @@ from embodied_pet.skills.movement import PRIMITIVE_AXES as AXES
 from embodied_pet.skills.pet import PRIMITIVES
 
 _RESULTS = (Result(0), Result(1))
-_ROOM_SLACK = 0.02  # m a body may sink into a wall or the floor before it counts as gone through
-_ROOM_TOP = 1.0  # m above the floor: nothing in the room jumps higher
 
 
 def _start_positions(spec: RoomSpec, rng: np.random.Generator) -> RoomSpec:
@@ -120,6 +119,10 @@ class MujocoBody:
         self.activity = "idle"
         self._command = [0, 0]
         self._results = {sym: _RESULTS[1] for sym in AXES}
+        self.odor_noise = s.odor_noise  # the sensor noise now (a fault may raise it for a while)
+        self.report: Callable[[str, dict[str, Any]], None] | None = None  # trace events
+        self._faults = Faults(self, s.faults)
+        self._violations: set[tuple[str, str]] = set()  # the watchdogs failing now
         self._sense()
         self._p2 = change_of(0.0)
         functions: dict[str, Callable[[], object]] = {
@@ -168,8 +171,15 @@ class MujocoBody:
     def tick(self) -> None:
         """Drive for one tick, then charge, play, update needs and the sensory memory."""
         s = self.settings
+        for fault in self._faults.before(self.tick_count):
+            self._report("fault", fault)
         cx, cy = self._command
         self._command = [0, 0]
+        if self.battery.soc <= 0.0:  # an empty battery drives nothing
+            for sym, (ax, ay) in AXES.items():
+                if (ax and ax == cx) or (ay and ay == cy):
+                    self._results[sym] = _RESULTS[0]
+            cx = cy = 0
         q = self._pet_q
         x0, y0 = self._d.qpos[q:q + 2].tolist()
         driving = bool(cx or cy)
@@ -181,7 +191,7 @@ class MujocoBody:
             work = travel = ex = ey = mx = my = 0.0
             pressed = None
             self.drive.coast()
-        self._check_health()
+        self._watch()
         least = s.min_expected_progress / (1.4142135623730951 if cx and cy else 1.0)  # per axis
         for sym, (ax, ay) in AXES.items():
             if (ax and ax == cx) or (ay and ay == cy):
@@ -271,7 +281,7 @@ class MujocoBody:
         values = odor.concentration(noses, sources, reach, self.settings.odor_length,
                                     self._obstacles, routes)
         top = odor.MAX_ODOR
-        noise = self.settings.odor_noise
+        noise = self.odor_noise
         if not noise:
             return [min(top, v) for v in values], values
         jitter = (noise * self.rng.standard_normal(len(values))).tolist()
@@ -308,27 +318,20 @@ class MujocoBody:
         return min(odor.odor(noses, [ball], self.settings.ball_reach, self.settings.odor_length,
                              self._obstacles, self._ball_routes(ball))) >= odor.MAX_ODOR
 
-    def _check_health(self) -> None:
-        d = self._d
-        if self._warning_numbers.any():
-            raise SimulationError(
-                f"MuJoCo warning {', '.join(self.physics.warnings())} at tick {self.tick_count} "
-                f"(sim time {self.time:.3f} s); the run stops rather than reset the state")
-        qpos, qvel = d.qpos.tolist(), d.qvel.tolist()
-        if not math.isfinite(sum(qpos) + sum(qvel)):
-            raise SimulationError(
-                f"non-finite physics state at tick {self.tick_count} (sim time {self.time:.3f} s)")
-        hx, hy = self.spec.size[0] / 2 + _ROOM_SLACK, self.spec.size[1] / 2 + _ROOM_SLACK
-        for what, q, v in (("ball", self._ball_q, self._ball_v), ("pet", self._pet_q, self._pet_v)):
-            speed = math.sqrt(qvel[v] ** 2 + qvel[v + 1] ** 2 + qvel[v + 2] ** 2)
-            if speed > self.settings.max_speed:
-                raise SimulationError(
-                    f"the {what} moves at {speed:.2f} m/s (above max_speed "
-                    f"{self.settings.max_speed:g} m/s) at tick {self.tick_count} "
-                    f"(sim time {self.time:.3f} s)")
-            x, y, z = qpos[q:q + 3]
-            if not (abs(x) <= hx and abs(y) <= hy and -_ROOM_SLACK <= z <= _ROOM_TOP):
-                raise SimulationError(
-                    f"the {what} left the room: at ({x:.3f}, {y:.3f}, {z:.3f}) m at tick "
-                    f"{self.tick_count} (sim time {self.time:.3f} s); the room is "
-                    f"{self.spec.size[0]:g} x {self.spec.size[1]:g} m")
+    def _report(self, kind: str, fields: dict[str, Any]) -> None:
+        if self.report is not None:
+            self.report(kind, fields)
+
+    def _watch(self) -> None:
+        """The watchdogs after the tick's physics: report each failure as it begins; stop the
+        run on a fatal one, or on any that stops under the ``stop`` policy."""
+        failing = watchdog.inspect(self)
+        now = set()
+        for v in failing:
+            now.add((v.check, v.what))
+            if (v.check, v.what) not in self._violations:
+                self._report("watchdog", {"check": v.check, "what": v.what,
+                                          "value": round(v.value, 6), "message": v.message})
+            if v.fatal or (v.stops and self.settings.watchdog == "stop"):
+                raise SimulationError(v.message)
+        self._violations = now

@@ -139,7 +139,10 @@ def concentration(points: Iterable[Point], sources: Sequence[Point], reach: floa
                   length: float, obstacles: Obstacles | None = None,
                   routes: Sequence[Sequence[float]] = ()) -> list[float]:
     """Concentrations at ``points``: 0.5 at ``reach`` from the nearest source, e-fold per
-    ``length`` of the distance (round ``obstacles``, with each source's ``routes``)."""
+    ``length`` of the distance (round ``obstacles``, with each source's ``routes``); 0 without a
+    source."""
+    if not sources:
+        return [0.0 for _ in points]
     out = []
     for px, py in points:
         if obstacles is None:

@@ -12,7 +12,9 @@ from typing import Any
 
 from embodied_pet.bodies.mujoco.battery import BatteryConfig
 from embodied_pet.bodies.mujoco.controller import ControllerConfig
+from embodied_pet.bodies.mujoco.faults import FAULTS
 from embodied_pet.bodies.mujoco.rooms import ROOM_VARIANTS
+from embodied_pet.bodies.mujoco.watchdog import WATCHDOGS
 from embodied_pet.errors import ConfigError, check_one_of
 
 ROOMS = tuple(ROOM_VARIANTS)
@@ -51,6 +53,9 @@ class MujocoSettings:
             cannot be blocked (each axis of a diagonal: this over sqrt 2).
         aligned: heading error (rad) below which the drive is expected to make progress.
         initial_play, play_per_idle_tick, play_per_playing_tick: the play need's start and rates.
+        watchdog: ``stop``: a failed watchdog (the pet tipped over or out of the room, a body
+            too fast) ends the run with exit code 3; ``report``: it is only a trace event.
+        faults: (name, tick) pairs of faults to inject (see :mod:`faults`).
         max_speed: a safety net, m/s: the ball or the pet moving faster than this ends the run
             with a SimulationError, as a MuJoCo warning does (the pet drives at <= 0.6 m/s and
             its pushes send the ball off at ~1 m/s; a contact that goes wrong can fling the ball
@@ -74,6 +79,8 @@ class MujocoSettings:
     play_per_idle_tick: float = 0.05
     play_per_playing_tick: float = -0.1
     max_speed: float = 5.0
+    watchdog: str = "stop"
+    faults: tuple[tuple[str, int], ...] = ()
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     battery: BatteryConfig = field(default_factory=BatteryConfig)
 
@@ -81,6 +88,14 @@ class MujocoSettings:
         check_one_of("mujoco.room", self.room, ROOMS)
         check_one_of("mujoco.start", self.start, STARTS)
         check_one_of("mujoco.odor_flow", self.odor_flow, ODOR_FLOWS)
+        check_one_of("mujoco.watchdog", self.watchdog, WATCHDOGS)
+        for fault in self.faults:
+            ok = (isinstance(fault, (list, tuple)) and len(fault) == 2 and fault[0] in FAULTS
+                  and isinstance(fault[1], int) and not isinstance(fault[1], bool)
+                  and fault[1] >= 0)
+            if not ok:
+                raise ConfigError(f"mujoco.faults holds [name, tick] pairs with name one of "
+                                  f"{list(FAULTS)} and tick >= 0; got {fault!r}")
         positive = ("tick_seconds", "odor_length", "ball_reach", "block_fraction", "aligned",
                     "max_speed")
         for name in positive:
@@ -116,6 +131,9 @@ class MujocoSettings:
             raise ConfigError(f"unknown mujoco fields {unknown}; valid fields: {sorted(known)}")
         _check_numbers(cls(), data, "mujoco.")
         values = dict(data)
+        if isinstance(values.get("faults"), list):  # JSON: a list of [name, tick] lists
+            values["faults"] = tuple(tuple(f) if isinstance(f, list) else f
+                                     for f in values["faults"])
         try:
             for name, kind in (("controller", ControllerConfig), ("battery", BatteryConfig)):
                 if name in values and isinstance(values[name], dict):

@@ -1,5 +1,7 @@
 """A 2000-tick grid episode with the paper's defaults follows the paper, tick by tick."""
 
+import itertools
+
 import pytest
 
 from embodied_pet import config, runner
@@ -19,7 +21,7 @@ def next_to_food(ep, row):
 
 def test_needs_follow_the_papers_rates_tick_by_tick(grid_episode):
     rs = rows(grid_episode)
-    for prev, row in zip(rs, rs[1:]):
+    for prev, row in itertools.pairwise(rs):
         moved = (row["x"], row["y"]) != (prev["x"], prev["y"])
         eating = next_to_food(grid_episode, row)
         hunger = min(1.0, max(0.0, prev["hunger"] + 0.01 * moved))
@@ -31,7 +33,7 @@ def test_needs_follow_the_papers_rates_tick_by_tick(grid_episode):
 
 def test_processes_switch_only_at_the_stated_thresholds(grid_episode):
     rs = rows(grid_episode)
-    for prev, row in zip(rs, rs[1:]):
+    for prev, row in itertools.pairwise(rs):
         h, p = prev["hunger"], prev["play"]  # the arbiter decides on the needs before the tick
         if row["hunger_active"] and not prev["hunger_active"]:
             assert h > 0.7

@@ -1,0 +1,125 @@
+"""Named faults injected into a MuJoCo episode at a tick (``--fault NAME@TICK``), each a trace event.
+
+=============  ===================================================================================
+fault          what happens (at the start of the tick)
+=============  ===================================================================================
+``push``       a strong shove: the pet is thrown sideways at 1.5 m/s, spinning at 6 rad/s
+``flip``       the pet is tipped onto its side (the watchdog stops the run: exit 3)
+``nan``        a NaN in the pet's velocity (the watchdog stops the run: exit 3)
+``dock_off``   the dock nearest the pet stops charging and its beacon (its odor) goes dark, for good
+``ball_stuck`` the ball is pinned where it lies (its joint's damping makes it immovable), for good
+``odor_noise`` a burst of sensor noise: every odor sample jitters by 0.05 for 20 ticks
+``wheel_slip`` the wheels' friction drops to a twentieth for 40 ticks
+=============  ===================================================================================
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+FAULTS = ("push", "flip", "nan", "dock_off", "ball_stuck", "odor_noise", "wheel_slip")
+PUSH_SPEED, PUSH_SPIN = 1.5, 6.0  # m/s, rad/s
+NOISE, NOISE_TICKS = 0.05, 20
+SLIP, SLIP_TICKS = 0.05, 40
+PIN = 1e3  # N s/m (N m s/rad): the stuck ball's joint damping (the pet pushes with <= 2 N)
+
+
+def parse(text: str) -> tuple[str, int]:
+    """(name, tick) from ``NAME@TICK``.
+
+    Raises:
+        ValueError: an unknown name or a bad tick, naming the valid faults.
+    """
+    name, _, tick = str(text).partition("@")
+    if name not in FAULTS or not tick.isdigit():
+        raise ValueError(f"--fault must be NAME@TICK with NAME one of {list(FAULTS)} and TICK "
+                         f"an integer >= 0, e.g. push@100; got {text!r}")
+    return name, int(tick)
+
+
+class Faults:
+    """The faults of an episode, applied to a MujocoBody at their ticks.
+
+    Args:
+        body: the body (its physics, docks, odor noise are changed).
+        faults: (name, tick) pairs.
+    """
+
+    def __init__(self, body: Any, faults: Sequence[tuple[str, int]]) -> None:
+        self.body = body
+        self.at: dict[int, list[str]] = {}
+        for name, tick in faults:
+            self.at.setdefault(int(tick), []).append(name)
+        self._undo: dict[int, list[Any]] = {}  # tick -> what to restore then
+
+    def before(self, tick: int) -> list[dict[str, Any]]:
+        """Apply the faults of ``tick`` (and undo those that end there); their trace details."""
+        for undo in self._undo.pop(tick, []):
+            undo()
+        return [{"fault": name, "detail": getattr(self, f"_{name}")(tick)}
+                for name in self.at.get(tick, [])]
+
+    # -- the faults ---------------------------------------------------------------------------
+    def _push(self, tick: int) -> str:
+        b = self.body
+        v = b._pet_v
+        heading = b.physics.pet_pose()[2]
+        qvel = b._d.qvel
+        qvel[v] += -math.sin(heading) * PUSH_SPEED
+        qvel[v + 1] += math.cos(heading) * PUSH_SPEED
+        qvel[v + 5] += PUSH_SPIN
+        return f"shoved sideways at {PUSH_SPEED} m/s, spinning at {PUSH_SPIN} rad/s"
+
+    def _flip(self, tick: int) -> str:
+        b = self.body
+        x, y, heading = b.physics.pet_pose()
+        q = b._pet_q
+        half = heading / 2  # the heading, then 90 degrees about the pet's forward axis
+        c, s, r = math.cos(half), math.sin(half), math.sqrt(0.5)
+        b._d.qpos[q:q + 7] = (x, y, 0.15, c * r, c * r, s * r, s * r)
+        b._d.qvel[b._pet_v:b._pet_v + 6] = 0.0
+        return "tipped onto its side"
+
+    def _nan(self, tick: int) -> str:
+        self.body._d.qvel[self.body._pet_v] = math.nan
+        return "a NaN in the pet's x velocity"
+
+    def _dock_off(self, tick: int) -> str:
+        b = self.body
+        x, y, _ = b.physics.pet_pose()
+        if not b._docks:
+            return "no dock left to turn off"
+        i = min(range(len(b._docks)), key=lambda k: math.dist(b._docks[k], (x, y)))
+        dock = b._docks.pop(i)
+        if b._dock_routes:
+            b._dock_routes.pop(i)
+        return f"the dock at ({dock[0]:g}, {dock[1]:g}) stops charging and its odor goes dark"
+
+    def _ball_stuck(self, tick: int) -> str:
+        b = self.body
+        v = b._ball_v
+        b._m.dof_damping[v:v + 6] = PIN  # integrated implicitly (implicitfast): stable
+        b._d.qvel[v:v + 6] = 0.0
+        return "the ball is pinned where it lies"
+
+    def _odor_noise(self, tick: int) -> str:
+        b = self.body
+        before = b.odor_noise
+        b.odor_noise = NOISE
+        self._undo.setdefault(tick + NOISE_TICKS, []).append(
+            lambda: setattr(b, "odor_noise", before))
+        return f"odor samples jitter by {NOISE} for {NOISE_TICKS} ticks"
+
+    def _wheel_slip(self, tick: int) -> str:
+        m = self.body._m
+        wheels = [m.geom(n).id for n in ("left_wheel", "right_wheel")]
+        before = m.geom_friction[wheels].copy()
+        m.geom_friction[wheels] *= SLIP
+
+        def restore() -> None:
+            m.geom_friction[wheels] = before
+
+        self._undo.setdefault(tick + SLIP_TICKS, []).append(restore)
+        return f"the wheels' friction drops to {SLIP:g} of itself for {SLIP_TICKS} ticks"

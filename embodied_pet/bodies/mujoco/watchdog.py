@@ -1,0 +1,81 @@
+"""The MuJoCo pet's watchdogs: after every tick, is the physics still sound and the pet still a pet?
+
+Each check that fails is a :class:`Violation`: a MuJoCo warning or a non-finite state (fatal: the
+run cannot go on), a body moving faster than ``max_speed`` or outside the room, the pet tipped over
+(``upright`` below :data:`UPRIGHT_MIN`), the battery empty. The body reports each violation as it
+begins (a ``watchdog`` trace event) and, by default (``mujoco.watchdog: stop``), stops the run
+with a :class:`~embodied_pet.errors.SimulationError` naming the tick and the simulated time;
+``report`` only reports. An empty battery is never a failure: the motors stop, as a real pet's.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+UPRIGHT_MIN = 0.5
+"""The chassis axis's world z below which the pet has tipped over (1: upright, 0: on its side)."""
+ROOM_SLACK = 0.02
+"""m a body may sink into a wall or the floor before it counts as gone through."""
+ROOM_TOP = 1.0
+"""m above the floor: nothing in the room jumps higher."""
+WATCHDOGS = ("stop", "report")
+
+
+@dataclass(frozen=True)
+class Violation:
+    """A failed check.
+
+    Attributes:
+        check: ``warning``, ``non_finite``, ``speed``, ``left_room``, ``tipped_over``,
+            ``battery_empty``.
+        what: the body concerned (``pet``, ``ball``) or ``physics``.
+        value: the measured value (a speed, the upright value, the charge...).
+        message: the one-line explanation, with the tick and the simulated time.
+        fatal: the run cannot go on, whatever the policy.
+        stops: it stops the run under the ``stop`` policy.
+    """
+
+    check: str
+    what: str
+    value: float
+    message: str
+    fatal: bool = False
+    stops: bool = True
+
+
+def inspect(body: Any) -> list[Violation]:
+    """The checks that fail for ``body`` (a MujocoBody) now."""
+    d, s, spec = body._d, body.settings, body.spec
+    at = f"at tick {body.tick_count} (sim time {body.time:.3f} s)"
+    if body._warning_numbers.any():
+        return [Violation("warning", "physics", float(body._warning_numbers.sum()),
+                          f"MuJoCo warning {', '.join(body.physics.warnings())} {at}; the run "
+                          "stops rather than reset the state", fatal=True)]
+    qpos, qvel = d.qpos.tolist(), d.qvel.tolist()
+    if not math.isfinite(sum(qpos) + sum(qvel)):
+        return [Violation("non_finite", "physics", math.nan,
+                          f"non-finite physics state {at}", fatal=True)]
+    out = []
+    hx, hy = spec.size[0] / 2 + ROOM_SLACK, spec.size[1] / 2 + ROOM_SLACK
+    for what, q, v in (("ball", body._ball_q, body._ball_v), ("pet", body._pet_q, body._pet_v)):
+        speed = math.sqrt(qvel[v] ** 2 + qvel[v + 1] ** 2 + qvel[v + 2] ** 2)
+        if speed > s.max_speed:
+            out.append(Violation("speed", what, speed,
+                                 f"the {what} moves at {speed:.2f} m/s (above max_speed "
+                                 f"{s.max_speed:g} m/s) {at}"))
+        x, y, z = qpos[q:q + 3]
+        if not (abs(x) <= hx and abs(y) <= hy and -ROOM_SLACK <= z <= ROOM_TOP):
+            out.append(Violation("left_room", what, max(abs(x), abs(y)),
+                                 f"the {what} left the room: at ({x:.3f}, {y:.3f}, {z:.3f}) m "
+                                 f"{at}; the room is {spec.size[0]:g} x {spec.size[1]:g} m"))
+    upright = body.physics.upright()
+    if upright < UPRIGHT_MIN:
+        out.append(Violation("tipped_over", "pet", upright,
+                             f"the pet tipped over (upright {upright:.2f}, below "
+                             f"{UPRIGHT_MIN}) {at}"))
+    if body.battery.soc <= 0.0:
+        out.append(Violation("battery_empty", "pet", 0.0,
+                             f"the pet's battery is empty {at}: its motors stop", stops=False))
+    return out
