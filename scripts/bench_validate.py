@@ -2,8 +2,10 @@
 
 The same sweep (MuJoCo and grid episodes, headless) runs with each worker count, interleaved over
 the repeats, in one run; the machine's speed drifts, so the speed-up is the ratio of the medians.
-Also checks that the sweeps' CSVs are identical. Usage:
-python scripts/bench_validate.py [--seeds 0-7] [--ticks 600] [--workers 2] [--repeats 2]
+Also checks that the sweeps' CSVs are identical. The default sweep is ``embodied-pet validate``'s
+(seeds 0-7, 2000 ticks); shorter episodes show the fixed costs (starting the workers, probing
+the bodies, writing the report: about 0.8 s here). Usage:
+python scripts/bench_validate.py [--seeds 0-7] [--ticks 2000] [--workers 2] [--repeats 2]
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from embodied_pet.validate import parse_seeds, validate
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", default="0-7")
-    ap.add_argument("--ticks", type=int, default=600)
+    ap.add_argument("--ticks", type=int, default=2000)
     ap.add_argument("--bodies", default="mujoco,grid")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--repeats", type=int, default=2)

@@ -33,6 +33,11 @@
     <texture name="ball" type="cube" builtin="checker" rgb1="0.9 0.15 0.15" rgb2="0.95 0.9 0.2"
       width="64" height="64"/>
     <material name="ball" texture="ball"/>
+    <!-- the corners' coves (models/README.md): vertices relative to each corner -->
+    <mesh name="cove_north_east" vertex="0.02 0.02 0.0624287 0.02 0.02 -0.02 -0.82 0.02 0 -0.82 0.02 -0.02 0.02 -0.82 0 0.02 -0.82 -0.02"/>
+    <mesh name="cove_north_west" vertex="-0.02 0.02 0.0624287 -0.02 0.02 -0.02 0.82 0.02 0 0.82 0.02 -0.02 -0.02 -0.82 0 -0.02 -0.82 -0.02"/>
+    <mesh name="cove_south_west" vertex="-0.02 -0.02 0.0624287 -0.02 -0.02 -0.02 0.82 -0.02 0 0.82 -0.02 -0.02 -0.02 0.82 0 -0.02 0.82 -0.02"/>
+    <mesh name="cove_south_east" vertex="0.02 -0.02 0.0624287 0.02 -0.02 -0.02 -0.82 -0.02 0 -0.82 -0.02 -0.02 0.02 0.82 0 0.02 0.82 -0.02"/>
   </asset>
 
   <worldbody>
@@ -51,6 +56,12 @@
       zaxis="-0.104528 0 0.994522"/>
     <geom name="skirting_west" class="skirting" pos="-1.9159 0 0.00110582" size="0.105723 2 0.01"
       zaxis="0.104528 0 0.994522"/>
+    <!-- in each corner a cove slopes down the diagonal at 6 degrees, from 5.9 cm in the corner to
+      the floor 0.8 m along each wall, so a ball cannot settle in a corner either -->
+    <geom name="cove_north_east" class="skirting" type="mesh" mesh="cove_north_east" pos="2 2 0"/>
+    <geom name="cove_north_west" class="skirting" type="mesh" mesh="cove_north_west" pos="-2 2 0"/>
+    <geom name="cove_south_west" class="skirting" type="mesh" mesh="cove_south_west" pos="-2 -2 0"/>
+    <geom name="cove_south_east" class="skirting" type="mesh" mesh="cove_south_east" pos="2 -2 0"/>
 
     <body name="dock_0" pos="-1.3 -1.5 0" childclass="room">
       <geom name="dock_0_pad" class="dock_pad" size="0.3 0.002" pos="0 0 0.002"/>

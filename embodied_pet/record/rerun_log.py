@@ -4,7 +4,7 @@ Every ``rr.`` call of the project lives in this module. Per-tick data is buffere
 ``send_columns`` every ``chunk_ticks`` ticks and at the end (a per-tick ``log`` call costs 35-80 µs,
 a column row ~2 µs); the room, the pet's and the ball's shapes and the series styles are static.
 
-Entities: ``world/room/{floor,walls,obstacles,skirting,food,docks}`` (static), ``world/pet`` (Transform3D per
+Entities: ``world/room/{floor,walls,obstacles,skirting,coves,food,docks}`` (static), ``world/pet`` (Transform3D per
 tick) with ``world/pet/body`` and ``world/pet/heading`` under it, ``world/ball`` (+ ``/shape``),
 ``world/trail``, ``needs/<need>`` (the paper's pet: hunger, play), ``needs/thresholds/<name>``,
 ``processes/<process>`` (0/1), ``body/{soc,upright}`` (MuJoCo), ``log/steps``, ``log/events``, ``camera/image`` (optional).
@@ -195,6 +195,9 @@ class RerunRecorder:
             if len(boxes):
                 log(f"world/room/{name}", rr.Boxes3D(centers=boxes.centers, colors=colour,
                                                      half_sizes=boxes.half_sizes, fill_mode=SOLID))
+        if len(scene.coves):
+            log("world/room/coves", rr.Mesh3D(vertex_positions=scene.coves,
+                                              albedo_factor=(158, 145, 128)))
         if len(scene.docks):
             log("world/room/docks", rr.Cylinders3D(
                 centers=scene.docks, radii=scene.dock_radius, lengths=0.004, fill_mode=SOLID,

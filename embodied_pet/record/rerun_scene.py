@@ -44,6 +44,8 @@ class Scene:
         floor, walls, obstacles: the room (outer walls, interior walls or obstacle boxes).
         skirting: the MuJoCo room's skirting drawn as flat bands at its mean height (its slopes
             are not axis-aligned boxes); empty on the grid.
+        coves: (n, 3) vertices, three per triangle: the sloped faces of the MuJoCo room's corner
+            coves; empty on the grid.
         food: grid food cells as flat boxes (empty on MuJoCo).
         docks: (n, 3) centres of MuJoCo charging zones (empty on the grid); ``dock_radius`` in m.
         pet_center, pet_half_size: the pet's body as an ellipsoid in the pet frame.
@@ -65,6 +67,7 @@ class Scene:
     ball_radius: float
     trail_z: float
     skirting: Boxes = dataclasses.field(default_factory=lambda: Boxes.of([]))
+    coves: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((0, 3), np.float32))
 
 
 def _outer(extent: tuple[float, float, float, float], thick: float, height: float) -> Boxes:
@@ -100,8 +103,8 @@ def grid_scene(body: Any) -> Scene:
 
 def mujoco_scene(body: Any) -> Scene:
     """The MuJoCo room from the body's RoomSpec and physics (walls, docks, obstacle heights)."""
-    from embodied_pet.bodies.mujoco.models import BALL_RADIUS, WALL_HEIGHT, WALL_THICKNESS
-    from embodied_pet.bodies.mujoco.skirting import SKIRTING_HEIGHT, skirting_width
+    from embodied_pet.bodies.mujoco.models import BALL_RADIUS, CORNERS, WALL_HEIGHT, WALL_THICKNESS
+    from embodied_pet.bodies.mujoco.skirting import SKIRTING_HEIGHT, cove_top, skirting_width
 
     spec, phys = body.spec, body.physics
     hx, hy = spec.size[0] / 2, spec.size[1] / 2
@@ -115,12 +118,15 @@ def mujoco_scene(body: Any) -> Scene:
     for o in spec.obstacles:
         (cx, cy), (ox, oy) = o.center, o.half_size
         bands.append((cx, cy, h / 2, ox + w, oy + w, h / 2))
+    coves = np.array([(sx * hx + x, sy * hy + y, z) for sx, sy in CORNERS.values()
+                      for x, y, z in cove_top((sx, sy))], np.float32)
     return Scene(floor=_floor(extent, 0.01), walls=_outer(extent, WALL_THICKNESS, WALL_HEIGHT),
                  obstacles=obstacles, food=Boxes.of([]), docks=docks,
                  dock_radius=float(phys.dock_radius),
                  pet_center=(0.0, 0.0, 0.01), pet_half_size=(0.1, 0.1, 0.025),
                  arrow_origin=(0.0, 0.0, 0.045), arrow_vector=(0.22, 0.0, 0.0),
-                 ball_radius=BALL_RADIUS, trail_z=0.003, skirting=Boxes.of(bands))
+                 ball_radius=BALL_RADIUS, trail_z=0.003, skirting=Boxes.of(bands),
+                 coves=coves)
 
 
 def grid_sampler(body: Any) -> PoseSampler:

@@ -26,7 +26,7 @@ from embodied_pet.bodies.mujoco.rooms import (  # noqa: F401  (re-exported: the 
     RoomSpec,
     room_variant,
 )
-from embodied_pet.bodies.mujoco.skirting import Ramp, obstacle_hull, room_ramps
+from embodied_pet.bodies.mujoco.skirting import Ramp, corner_cove, obstacle_hull, room_ramps
 
 MODELS_ENV = "EMBODIED_PET_MODELS"
 """Environment variable that, when set, names a folder to use instead of the packaged models."""
@@ -108,6 +108,22 @@ def _overview_pose(size: tuple[float, float], fovy_deg: float,
     return -hi * look, np.concatenate([x_axis, y_axis])
 
 
+CORNERS = {"north_east": (1, 1), "north_west": (-1, 1), "south_west": (-1, -1),
+           "south_east": (1, -1)}
+"""A room's corners by name: their direction from its centre."""
+
+
+def _place_cove(root: mjcf.RootElement, name: str, signs: tuple[int, int],
+                corner: tuple[float, float]) -> None:
+    """Poses the cove geom and mesh ``name`` at ``corner``, adding them when the XML has none."""
+    mesh = root.find("mesh", name)
+    if mesh is None:
+        mesh = root.asset.add("mesh", name=name)
+        root.worldbody.add("geom", name=name, dclass="skirting", type="mesh", mesh=name)
+    mesh.vertex = corner_cove(signs)
+    root.find("geom", name).pos = [corner[0], corner[1], 0.0]
+
+
 def _place_ramp(root: mjcf.RootElement, name: str, ramp: Ramp) -> None:
     """Poses the skirting geom ``name`` (class ``skirting``), adding it when the XML has none."""
     geom = root.find("geom", name)
@@ -146,6 +162,8 @@ def build_scene(spec: RoomSpec | None = None) -> mjcf.RootElement:
         wall.pos, wall.size = list(pos), list(size)
     for side, ramp in room_ramps((hx, hy)).items():
         _place_ramp(root, f"skirting_{side}", ramp)
+    for corner, (sx, sy) in CORNERS.items():
+        _place_cove(root, f"cove_{corner}", (sx, sy), (sx * hx, sy * hy))
 
     template = root.find("body", "dock_0")
     index = 0

@@ -18,9 +18,13 @@ The numbers follow from the ball and the pet (``models/README.md`` has the deriv
   contact lies r(1 - sin slope) from the wall) and the faster it rolls back: at 6 deg and 2 cm a
   ball at rest against a wall rolls back out at ~0.4 m/s.
 
+Where two walls meet, a wider **cove** (:func:`corner_cove`) fills the corner: a ball the walls'
+skirting rolls out would still settle in the corner, 0.3-0.4 m from both walls, where every push
+drives it back in; on the cove it rolls out along the diagonal.
+
 Pure geometry, no engine: ``models.build_scene`` turns each ramp into a box geom (class
-``skirting``) whose top face is the slope; the rest of the box lies inside the wall or under the
-floor, where nothing can touch it.
+``skirting``) whose top face is the slope, and each cove into a mesh geom; the rest of each solid
+lies inside the wall or under the floor, where nothing can touch it.
 """
 
 from __future__ import annotations
@@ -81,6 +85,46 @@ def room_ramps(half: tuple[float, float]) -> dict[str, Ramp]:
     hx, hy = half
     return {"north": ramp((0.0, hy), (0, -1), 2 * hx), "south": ramp((0.0, -hy), (0, 1), 2 * hx),
             "east": ramp((hx, 0.0), (-1, 0), 2 * hy), "west": ramp((-hx, 0.0), (1, 0), 2 * hy)}
+
+
+COVE_REACH = 0.8
+"""m from a room's corner along each wall to the foot of its cove (see :func:`corner_cove`):
+twice the 0.4 m a ball rolls out to from a wall's skirting, so it cannot settle in the corner."""
+
+
+def cove_height() -> float:
+    """Height of a corner's cove in the corner, m: its slope is ``SKIRTING_SLOPE``."""
+    return COVE_REACH * math.tan(SKIRTING_SLOPE) / math.sqrt(2.0)
+
+
+def corner_cove(signs: tuple[int, int]) -> list[float]:
+    """Vertices (flat x, y, z list, relative to the corner) of the cove filling a room's corner.
+
+    The wall skirting rolls a ball out to 0.3-0.4 m from a wall; in a corner it rolls out from
+    both walls and settles 0.3-0.4 m from each, still in the corner, where the pet drives it back
+    in. The cove is a plane sloping down the corner's diagonal at ``SKIRTING_SLOPE``, from
+    :func:`cove_height` (5.9 cm) in the corner to the floor along the line that meets each wall
+    ``COVE_REACH`` from the corner: a ball anywhere in the corner's 0.4 m square rolls out along
+    the diagonal. It is a triangular prism whose top face is the slope, its edges inside the
+    walls (MuJoCo collides the mesh as its convex hull, which it is); the pet drives up it on its
+    wheels (6 deg, as the skirting) until its bumper meets the walls.
+
+    Args:
+        signs: the corner's direction from the room's centre, e.g. (1, -1) for south-east.
+    """
+    out: list[float] = []
+    for x, y, z in cove_top(signs):
+        out += [x, y, z, x, y, -SKIRTING_THICKNESS]
+    return out
+
+
+def cove_top(signs: tuple[int, int]) -> list[tuple[float, float, float]]:
+    """The three corners (relative to the room's corner) of a cove's sloped top face."""
+    sx, sy = signs
+    reach, inside = COVE_REACH, _INSIDE
+    top = cove_height() * (1 + 2 * inside / reach)  # the plane continued to (-inside, -inside)
+    return [(sx * inside, sy * inside, top), (-sx * (reach + inside), sy * inside, 0.0),
+            (sx * inside, -sy * (reach + inside), 0.0)]
 
 
 def obstacle_hull(half: tuple[float, float], arc_points: int = 5) -> list[float]:

@@ -15,6 +15,7 @@ from dm_control import mjcf
 
 from embodied_pet.bodies.mujoco import models
 from embodied_pet.bodies.mujoco.models import (
+    CORNERS,
     ROOM_VARIANTS,
     Obstacle,
     RoomSpec,
@@ -150,6 +151,16 @@ def test_the_xmls_skirting_is_the_one_the_code_builds_for_the_default_room() -> 
         np.testing.assert_allclose(a.pos, b.pos, atol=1e-5)  # the XML has 6 digits
         np.testing.assert_allclose(a.size, b.size, atol=1e-5)
         np.testing.assert_allclose(a.quat, b.quat, atol=1e-5)
+    for corner in CORNERS:
+        a, b = xml.geom(f"cove_{corner}"), built.geom(f"cove_{corner}")
+        np.testing.assert_allclose(a.pos, b.pos, atol=1e-5)
+        np.testing.assert_allclose(a.quat, b.quat, atol=1e-5)
+        verts = []
+        for m in (xml, built):
+            i = m.mesh(f"cove_{corner}").id
+            start, n = m.mesh_vertadr[i], m.mesh_vertnum[i]
+            verts.append(np.sort(m.mesh_vert[start:start + n], axis=0))
+        np.testing.assert_allclose(*verts, atol=1e-5)
 
 
 def test_home_keyframe_rests_the_pet_at_the_origin() -> None:

@@ -64,6 +64,25 @@ def test_a_ball_left_against_a_wall_or_in_a_corner_rolls_off_the_skirting(x: flo
     assert physics.ball_speed() < 0.02  # and at rest there
 
 
+CORNER_SQUARE = 0.4  # m: a ball this close to two walls lies in their corner
+
+
+@pytest.mark.parametrize("corner", [(1, 1), (-1, 1), (-1, -1), (1, -1)])
+@pytest.mark.parametrize("dx, dy", [(0.35, 0.35), (0.3, 0.2), (0.15, 0.38), (0.39, 0.1)])
+def test_a_ball_left_anywhere_in_a_corners_square_rolls_out_of_it(corner: tuple[int, int],
+                                                                  dx: float, dy: float) -> None:
+    """On the walls' skirting alone a ball came to rest 0.3-0.4 m from both walls; the cove
+    rolls it out along the diagonal."""
+    physics = PetPhysics.from_room()
+    physics.place_pet(0.0, 0.0, 0.0)
+    sx, sy = corner
+    physics.place_ball(sx * (HALF - dx), sy * (HALF - dy))
+    physics.step(round(8.0 / physics.model.opt.timestep))
+    x, y = physics.ball_position()
+    assert HALF - abs(x) > CORNER_SQUARE or HALF - abs(y) > CORNER_SQUARE
+    assert physics.ball_speed() < 0.02
+
+
 def test_a_ball_the_pet_pushes_into_a_corner_comes_back_out() -> None:
     body = _body()
     _place(body, (1.2, 1.2, math.pi / 4), (1.45, 1.45))
@@ -84,6 +103,7 @@ def test_the_skirting_runs_along_every_wall_and_round_every_obstacle() -> None:
     m = PetPhysics.from_room(room_variant("blocked")).model.ptr
     names = {m.geom(i).name for i in range(m.ngeom)}
     assert {f"skirting_{side}" for side in ("north", "south", "east", "west")} <= names
+    assert {f"cove_{c}" for c in ("north_east", "north_west", "south_west", "south_east")} <= names
     assert "obstacle_0_skirting" in names
 
 
