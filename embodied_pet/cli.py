@@ -232,6 +232,32 @@ def _select_gl(cfg: dict[str, Any]) -> None:
             print(f"rendering with {info.backend}: {info.renderer}")
 
 
+class _Progress:
+    """A tqdm progress bar that appears with its first update, so an error found before the work
+    starts stays one line; nothing when ``quiet``."""
+
+    def __init__(self, quiet: bool, unit: str, desc: str, total: int | None = None) -> None:
+        self.quiet, self.unit, self.desc, self.total = quiet, unit, desc, total
+        self._bar: Any = None
+
+    def at(self, done: int, total: int | None = None) -> None:
+        """``done`` units of ``total`` (default: the total given at the start) done."""
+        if self.quiet:
+            return
+        if self._bar is None:
+            from tqdm import tqdm
+
+            self._bar = tqdm(total=total or self.total, unit=self.unit, desc=self.desc,
+                             leave=False, mininterval=0.2 if sys.stderr.isatty() else 15.0)
+        if total is not None:
+            self._bar.total = total
+        self._bar.update(done - self._bar.n)
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+
+
 def _explain(args: argparse.Namespace) -> int:
     from embodied_pet.core.display import render_tree
 
@@ -252,17 +278,11 @@ def _compare(args: argparse.Namespace) -> int:
     if 2 * w > config_mod.MAX_SIZE[0]:
         raise ConfigError(f"--size {w}x{h} makes a compare video {2 * w} pixels wide; each "
                           f"panel may be at most {config_mod.MAX_SIZE[0] // 2} wide (e.g. 640x480)")
-    bar = None
-    if not args.quiet:
-        from tqdm import tqdm
-
-        bar = tqdm(total=cfg["ticks"], unit="tick", desc="grid + mujoco", leave=False,
-                   mininterval=0.2 if sys.stderr.isatty() else 15.0)
+    bar = _Progress(args.quiet, "tick", "grid + mujoco", cfg["ticks"])
     try:
-        out = compare(cfg, args.out, (w, h), progress=(lambda _n: bar.update(1)) if bar else None)
+        out = compare(cfg, args.out, (w, h), progress=bar.at)
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     print(f"side-by-side video: {out / 'compare.mp4'} (episodes in {out / 'grid'} and "
           f"{out / 'mujoco'})")
     return 0
@@ -274,28 +294,16 @@ def _validate(args: argparse.Namespace) -> int:
     names = [b.strip() for b in args.bodies.split(",") if b.strip()]
     rooms = [r.strip() for r in args.rooms.split(",") if r.strip()]
     seeds = parse_seeds(args.seeds)
-    bar = None
-    if not args.quiet:
-        from tqdm import tqdm
-
-        bar = tqdm(unit="episode", desc="validate", leave=False,
-                   mininterval=0.2 if sys.stderr.isatty() else 15.0)
-
-    def progress(done: int, total: int) -> None:
-        if bar is not None:
-            bar.total = total
-            bar.update(done - bar.n)
-
+    bar = _Progress(args.quiet, "episode", "validate")
     try:
         report = validate(library=args.library or config_mod.DEFAULT_LIBRARY, bodies=names,
                           rooms=rooms, seeds=seeds, ticks=args.ticks, workers=args.workers,
                           backend=args.backend, ray_address=args.ray_address,
                           criteria=args.criteria, videos=args.videos, out=args.out,
                           config=args.config, parity_margin=args.parity_margin,
-                          progress=progress)
+                          progress=bar.at)
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     print(report.summary())
     print(f"report: {args.out / 'report.html'} (and report.md, episodes.csv, steps.csv, "
           "anticipations.csv)")
@@ -309,19 +317,12 @@ def _run(args: argparse.Namespace) -> int:
     _select_gl(cfg)
     out = args.out or Path("runs") / (
         f"{cfg['body']}-seed{cfg['seed']}-{time.strftime('%Y%m%d-%H%M%S')}")
-    bar = None
-    if not args.quiet:
-        from tqdm import tqdm
-
-        bar = tqdm(total=cfg["ticks"], unit="tick", desc=f"{cfg['body']} pet", leave=False,
-                   mininterval=0.2 if sys.stderr.isatty() else 15.0)
+    bar = _Progress(args.quiet, "tick", f"{cfg['body']} pet", cfg["ticks"])
     try:
-        ep = runner.run(cfg, out, recorders=runner.recorders_for(cfg),
-                        progress=(lambda _n: bar.update(1)) if bar else None,
+        ep = runner.run(cfg, out, recorders=runner.recorders_for(cfg), progress=bar.at,
                         keep_failed=args.keep_failed, unique=args.out is None)
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     assert ep.folder is not None
     out = ep.folder
     print(f"run folder: {out}")

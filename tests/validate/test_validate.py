@@ -136,7 +136,7 @@ def test_bad_input_exits_2_with_one_line_and_no_folder(tmp_path, args, says):
             args[i] = str(tmp_path / "c.toml")
     out = tmp_path / "v"
     res = cli("validate", "--bodies", "grid", "--seeds", "0", "--ticks", "50", "--out", str(out),
-              "--quiet", *args)
+              *args)  # not --quiet: no progress bar may come before the error
     assert res.returncode == 2, res.stderr
     lines = res.stderr.strip().splitlines()
     assert len(lines) == 1 and says in lines[0] and "Traceback" not in res.stderr
