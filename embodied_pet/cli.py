@@ -83,7 +83,7 @@ def _add_run_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--keep-failed", action="store_true",
                    help="keep a failed run's partial folder as <out>.failed/ with the trace so "
                         "far and failure.json")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--quiet", action="store_true", help="no progress bar (there is none when stderr is not a terminal)")
     _add_debug(p)
 
 
@@ -124,7 +124,7 @@ def _add_compare_options(p: argparse.ArgumentParser) -> None:
                                                 "(default 10)")
     p.add_argument("--video-ticks", help="record only the ticks A <= t < B, e.g. 40:60")
     p.add_argument("--quality", help="MuJoCo render quality: fast (default), balanced, high")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--quiet", action="store_true", help="no progress bar (there is none when stderr is not a terminal)")
     _add_debug(p)
     p.set_defaults(body=None, play_off=None, trace=None, no_video=False, no_rerun=True,
                    rerun_images=False, fault=None)
@@ -154,7 +154,7 @@ def _add_validate_options(p: argparse.ArgumentParser) -> None:
                    help="flag a step where a body's success rate is this far below the best "
                         "body's (default 0.1)")
     p.add_argument("--out", type=Path, required=True, help="the folder to write")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--quiet", action="store_true", help="no progress bar (there is none when stderr is not a terminal)")
     _add_debug(p)
 
 
@@ -233,11 +233,13 @@ def _select_gl(cfg: dict[str, Any]) -> None:
 
 
 class _Progress:
-    """A tqdm progress bar that appears with its first update, so an error found before the work
-    starts stays one line; nothing when ``quiet``."""
+    """A tqdm progress bar on a terminal that appears with its first update and is cleared when
+    done, so a failure is still one line on stderr; nothing when ``quiet`` or when stderr is not
+    a terminal (a log, a CI job)."""
 
     def __init__(self, quiet: bool, unit: str, desc: str, total: int | None = None) -> None:
-        self.quiet, self.unit, self.desc, self.total = quiet, unit, desc, total
+        self.quiet = quiet or not sys.stderr.isatty()
+        self.unit, self.desc, self.total = unit, desc, total
         self._bar: Any = None
 
     def at(self, done: int, total: int | None = None) -> None:
@@ -248,7 +250,7 @@ class _Progress:
             from tqdm import tqdm
 
             self._bar = tqdm(total=total or self.total, unit=self.unit, desc=self.desc,
-                             leave=False, mininterval=0.2 if sys.stderr.isatty() else 15.0)
+                             leave=False, mininterval=0.2)
         if total is not None:
             self._bar.total = total
         self._bar.update(done - self._bar.n)

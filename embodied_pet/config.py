@@ -228,7 +228,11 @@ def validate(cfg: dict[str, Any]) -> dict[str, Any]:
         _number(grid, key, "grid.", 0.0, 1.0)
     from embodied_pet.bodies.mujoco.settings import MujocoSettings
 
-    MujocoSettings.from_dict(cfg["mujoco"])
+    faults = MujocoSettings.from_dict(cfg["mujoco"]).faults
+    late = [f"{name}@{tick}" for name, tick in faults if tick >= cfg["ticks"]]
+    if late and cfg["body"] == "mujoco":
+        raise ConfigError(f"fault {late[0]} comes after the run's last tick ({cfg['ticks'] - 1}): "
+                          "give a tick below ticks")
     _validate_record(cfg["record"])
     return cfg
 

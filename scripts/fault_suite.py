@@ -8,7 +8,7 @@ and seed, it prints whether the run
   temporary folder, no lock);
 - or **BROKE**: anything else (a traceback, debris, a lost artefact), which the suite exits 1 on.
 
-Usage: python scripts/fault_suite.py [--seeds 0,1,2] [--ticks 300] [--at 100] [--no-video]
+Usage: python scripts/fault_suite.py [--seeds 0-2] [--ticks 300] [--at 100] [--no-video]
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ import tempfile
 from pathlib import Path
 
 from embodied_pet.bodies.mujoco.faults import FAULTS
+from embodied_pet.validate import parse_seeds
 
 ARTEFACTS = ("episode.csv", "trace.jsonl", "config.json", "fig4_needs.png", "fig5_occurrences.png",
              "model.xml")
@@ -34,6 +35,8 @@ def verdict(out: Path, code: int, stderr: str, media: bool) -> tuple[str, str]:
     if code == 0:
         missing = [a for a in ARTEFACTS + (MEDIA if media else ())
                    if not (out / a).is_file() or (out / a).stat().st_size == 0]
+        if "episode.csv" in missing:
+            return "BROKE", f"no episode.csv; missing {missing}, debris {debris}"
         with open(out / "episode.csv", newline="") as f:
             hunger = max(float(r["hunger"]) for r in csv.DictReader(f))
         if missing or hunger >= 1.0 or debris:
@@ -46,7 +49,7 @@ def verdict(out: Path, code: int, stderr: str, media: bool) -> tuple[str, str]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", default="0,1,2")
+    ap.add_argument("--seeds", default="0-2", help="seeds, e.g. 0-2 or 0,5,9")
     ap.add_argument("--ticks", type=int, default=300)
     ap.add_argument("--at", type=int, default=100, help="the tick the fault strikes")
     ap.add_argument("--no-video", action="store_true")
@@ -54,7 +57,7 @@ def main() -> None:
     broke = 0
     print(f"{'fault':12s} {'seed':>4s}  {'verdict':15s} detail")
     for fault in FAULTS:
-        for seed in (int(s) for s in args.seeds.split(",")):
+        for seed in parse_seeds(args.seeds):
             with tempfile.TemporaryDirectory() as tmp:
                 out = Path(tmp) / "run"
                 cmd = [sys.executable, "-m", "embodied_pet.cli", "run", "--fault",

@@ -322,22 +322,81 @@ def test_a_fault_the_pet_survives_is_a_trace_event_and_the_run_finishes(fault):
     ep = runner.simulate(cfg)
     (event,) = [e for e in ep.trace.events if e["kind"] == "fault"]
     assert event["fault"] == fault and event["tick"] == 50 and event["detail"]
-    assert max(ep.table.column("hunger")) < 1.0
+    assert ep.agent.tick_count == 200  # finished
+    assert not [e for e in ep.trace.events if e["kind"] == "watchdog"]  # and no watchdog fired
+
+
+def _faulty_body(*faults: tuple[str, int]):
+    from embodied_pet.bodies.mujoco.body import MujocoBody
+    from embodied_pet.bodies.mujoco.settings import MujocoSettings
+
+    return MujocoBody(MujocoSettings(start="room", drive_noise=0.0, faults=faults), seed=0)
+
+
+def _nose_at(body, x: float, y: float) -> None:
+    """The pet facing +x with its nose over (x, y), the ball far away."""
+    body.physics.place_pet(x - 0.125, y, 0.0)
+    body.physics.place_ball(0.0, 1.5)
 
 
 def test_a_dock_that_goes_dark_no_longer_charges_nor_smells():
-    cfg = config.validate({**config.defaults(), "ticks": 1, "seed": 0,
-                           "mujoco": {**config.defaults()["mujoco"], "faults": [["dock_off", 0]]}})
-    ep = runner.build(cfg)
-    before = list(ep.body._docks)
-    runner.step(ep)
-    assert len(ep.body._docks) == len(before) - 1
+    body = _faulty_body(("dock_off", 0))
+    dark, live = body.physics.dock_positions().tolist()
+    _nose_at(body, *dark)  # the dock nearest the pet goes dark
+    body.tick()
+    for _ in range(2):  # at the dark dock: no food odor to saturate the nose, no charge
+        soc = body.battery.soc
+        body.tick()
+        assert body.activity != "eating" and body.battery.soc <= soc
+        assert body.primitives["p1"].read().value < 0.5
+    _nose_at(body, *live)  # the other dock still feeds
+    body.tick()
+    body.tick()
+    assert body.activity == "eating" and body.primitives["p1"].read().value == 0.5
+
+
+def _wheel_contact_friction(body) -> list[float]:
+    m, d = body._m, body._d
+    wheels = {m.geom(n).id for n in ("left_wheel", "right_wheel")}
+    return [float(d.contact.friction[i][0]) for i in range(d.ncon)
+            if {int(d.contact.geom1[i]), int(d.contact.geom2[i])} & wheels]
+
+
+def test_wheel_slip_makes_the_wheels_slip_and_ends_where_the_last_one_does():
+    body = _faulty_body(("wheel_slip", 2), ("wheel_slip", 12))  # the second extends the first
+    m = body._m
+    wheels = [m.geom(n).id for n in ("left_wheel", "right_wheel")]
+    friction, priority = m.geom_friction[wheels].copy(), m.geom_priority[wheels].copy()
+    body.tick()
+    grip = _wheel_contact_friction(body)
+    for _ in range(2):
+        body.tick()
+    slip = _wheel_contact_friction(body)
+    assert grip and slip and max(slip) <= 0.1 * min(grip)  # the contacts, not just the geoms
+    for _ in range(12 + 40 - 3):
+        body.tick()
+    assert body.tick_count == 52 and max(_wheel_contact_friction(body)) <= 0.1 * min(grip)
+    body.tick()  # tick 52 (ticks count from 0): the second slip's 40 ticks are over
+    assert (m.geom_friction[wheels] == friction).all() and (m.geom_priority[wheels] == priority).all()
+    assert min(_wheel_contact_friction(body)) >= min(grip)
+
+
+def test_odor_noise_bursts_that_overlap_end_with_the_last_and_restore_the_noise():
+    body = _faulty_body(("odor_noise", 1), ("odor_noise", 5))
+    quiet = body.odor_noise
+    for _ in range(25):
+        body.tick()
+    assert body.tick_count == 25 and body.odor_noise == 0.05
+    body.tick()  # tick 25 starts with the second burst over
+    assert body.odor_noise == quiet
 
 
 @pytest.mark.parametrize("args,says", [
     (["--fault", "meteor@10"], "--fault must be NAME@TICK with NAME one of"),
     (["--fault", "push"], "--fault must be NAME@TICK"),
     (["--body", "grid", "--fault", "push@3"], "--fault applies to the MuJoCo pet"),
+    (["--fault", "push@\u00b2"], "--fault must be NAME@TICK"),
+    (["--fault", "flip@5"], "fault flip@5 comes after the run's last tick (4)"),
 ])
 def test_a_bad_fault_exits_2(tmp_path, args, says):
     res = cli(*MUJOCO, "--ticks", "5", "--out", str(tmp_path / "run"), *args)
@@ -360,3 +419,12 @@ def test_an_empty_battery_stops_the_motors_not_the_run():
     xs, ys = ep.table.column("x"), ep.table.column("y")
     assert max(xs) - min(xs) < 0.02 and max(ys) - min(ys) < 0.02  # it cannot move
     assert [e["check"] for e in ep.trace.events if e["kind"] == "watchdog"] == ["battery_empty"]
+
+
+@pytest.mark.parametrize("faults", [5, "push@3", [["push"]], [["push", -1]], [["meteor", 3]]])
+def test_a_bad_faults_field_in_a_config_names_the_field(faults):
+    from embodied_pet.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="mujoco.faults"):
+        config.validate({**config.defaults(),
+                         "mujoco": {**config.defaults()["mujoco"], "faults": faults}})

@@ -12,7 +12,9 @@ library's derived needs and reads the observation (:mod:`embodied_pet.envs.inter
   ``drive(first) - drive(last)``; a discounted return rewards keeping the drive low early.
 - **Termination**: the battery is empty (``hunger`` reaches 1; on the MuJoCo pet hunger is
   1 - state of charge) or the pet tips over (the chassis' up axis more than 60 degrees from
-  vertical: ``physics.upright() < 0.5``).
+  vertical: ``physics.upright() < 0.5``, the MuJoCo body's ``tipped_over`` watchdog). The
+  body's other watchdogs (a body out of the room or above ``max_speed``, a MuJoCo warning) raise
+  :class:`~embodied_pet.errors.SimulationError`, as a diverged dm_control physics does.
 - **Truncation**: after the configuration's ``ticks`` (default 2000).
 """
 
@@ -28,13 +30,12 @@ import numpy as np
 
 from embodied_pet import config as config_mod
 from embodied_pet.bodies.factory import make_body
-from embodied_pet.bodies.mujoco.watchdog import UPRIGHT_MIN
 from embodied_pet.config import BODIES, CAMERAS
 from embodied_pet.core.conditions import Tolerance
 from embodied_pet.core.needs import DerivedNeeds
 from embodied_pet.envs.frames import frame_source, select_gl
 from embodied_pet.envs.interface import PRIMITIVES_OF, Field, check_action, encode, fields
-from embodied_pet.errors import ConfigError, check_one_of
+from embodied_pet.errors import ConfigError, SimulationError, check_one_of
 from embodied_pet.record.frames import QUALITIES
 from embodied_pet.skills.pet import PRIMITIVES
 from embodied_pet.validate.jobs import DEFAULT_ROOM, job_config, resolve_room, rooms_of
@@ -45,9 +46,6 @@ TASKS = ("forage",)
 REST_LEVEL = 0.0
 """Every need's rest level: the drive counts how far the needs are above it."""
 
-TIPPED = UPRIGHT_MIN
-"""The pet has tipped over when ``physics.upright()`` (cos of its tilt) falls below this (the
-MuJoCo body's watchdog threshold)."""
 
 SEED_BOUND = 2**31 - 1
 """Episode seeds drawn from an env's random generator lie in [0, SEED_BOUND)."""
@@ -89,7 +87,7 @@ def task_config(config: Mapping[str, Any] | str | Path | None = None, *, body: s
         assert name is not None
     cfg = job_config(cfg, body, name, cfg["seed"] if seed is None else seed,
                      cfg["ticks"] if ticks is None else ticks)
-    cfg["mujoco"]["watchdog"] = "report"  # the episode terminates instead (see ``_end``)
+    cfg["mujoco"]["watchdog"] = "report"  # ``_end`` decides: tipping over terminates
     return config_mod.validate(cfg)
 
 
@@ -251,8 +249,11 @@ class PetTask:
         """Why the episode terminates now, or None."""
         if "hunger" in self.library.needs and self.need("hunger") >= 1.0:
             return "battery empty"
-        if self.physics is not None and self.physics.upright() < TIPPED:
-            return "tipped over"
+        for v in getattr(self.body, "violations", ()):  # the body's watchdogs only report here
+            if v.check == "tipped_over":
+                return "tipped over"
+            if v.stops:  # out of the room, too fast: the physics went wrong, as before
+                raise SimulationError(v.message)
         return None
 
     def _close_episode(self) -> None:

@@ -35,9 +35,9 @@
     <material name="ball" texture="ball"/>
     <!-- the corners' coves (models/README.md): vertices relative to each corner -->
     <mesh name="cove_north_east" vertex="0.02 0.02 0.0624287 0.02 0.02 -0.02 -0.82 0.02 0 -0.82 0.02 -0.02 0.02 -0.82 0 0.02 -0.82 -0.02"/>
-    <mesh name="cove_north_west" vertex="-0.02 0.02 0.0624287 -0.02 0.02 -0.02 0.82 0.02 0 0.82 0.02 -0.02 -0.02 -0.82 0 -0.02 -0.82 -0.02"/>
+    <mesh name="cove_north_west" vertex="-0.02 0.02 0.0624287 -0.02 0.02 -0.02 -0.02 -0.82 0 -0.02 -0.82 -0.02 0.82 0.02 0 0.82 0.02 -0.02"/>
     <mesh name="cove_south_west" vertex="-0.02 -0.02 0.0624287 -0.02 -0.02 -0.02 0.82 -0.02 0 0.82 -0.02 -0.02 -0.02 0.82 0 -0.02 0.82 -0.02"/>
-    <mesh name="cove_south_east" vertex="0.02 -0.02 0.0624287 0.02 -0.02 -0.02 -0.82 -0.02 0 -0.82 -0.02 -0.02 0.02 0.82 0 0.02 0.82 -0.02"/>
+    <mesh name="cove_south_east" vertex="0.02 -0.02 0.0624287 0.02 -0.02 -0.02 0.02 0.82 0 0.02 0.82 -0.02 -0.82 -0.02 0 -0.82 -0.02 -0.02"/>
   </asset>
 
   <worldbody>

@@ -14,7 +14,7 @@ from gymnasium.utils.env_checker import check_env
 from embodied_pet.envs import ENV_ID, EpisodeEnded
 from embodied_pet.envs.gym import PetEnv
 from embodied_pet.envs.task import drive
-from embodied_pet.errors import ConfigError
+from embodied_pet.errors import ConfigError, SimulationError
 
 
 def make(body: str = "grid", **kwargs) -> gymnasium.Env:
@@ -133,6 +133,17 @@ def test_a_pet_that_tips_over_terminates_the_episode() -> None:
     physics.forward()  # on its side
     *_, terminated, _, info = env.step(0)
     assert terminated and info["ended"] == "tipped over"
+
+
+def test_a_ball_flung_out_of_the_room_is_a_simulation_error_not_an_ending() -> None:
+    env = make("mujoco")
+    env.reset(seed=0)
+    physics = env.unwrapped.task.physics
+    q = physics.model.ptr.jnt_qposadr[physics.model.ptr.joint("ball_root").id]
+    physics.data.ptr.qpos[q:q + 3] = (5.0, 0.0, 0.08)  # beyond the east wall
+    physics.forward()
+    with pytest.raises(SimulationError, match="the ball left the room"):
+        env.step(0)
 
 
 def test_the_tick_limit_truncates() -> None:

@@ -66,7 +66,8 @@ class Recorded:
 def record(tmp: Path, body: str, **recorder: Any) -> Recorded:
     d = config.defaults()
     if body == "mujoco":
-        d["mujoco"]["room"] = "blocked"  # an obstacle on the way to the dock: conflicts early
+        d["mujoco"]["room"] = "blocked"  # an obstacle on the way to the dock, and odor that
+        d["mujoco"]["odor_flow"] = "straight"  # leads straight at it: conflicts early
     else:
         d["grid"]["layout"] = "wall"
     cfg = config.validate({**d, "body": body, "ticks": TICKS[body]})

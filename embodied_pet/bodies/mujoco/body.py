@@ -122,7 +122,7 @@ class MujocoBody:
         self.odor_noise = s.odor_noise  # the sensor noise now (a fault may raise it for a while)
         self.report: Callable[[str, dict[str, Any]], None] | None = None  # trace events
         self._faults = Faults(self, s.faults)
-        self._violations: set[tuple[str, str]] = set()  # the watchdogs failing now
+        self.violations: list[watchdog.Violation] = []  # the watchdogs failing after this tick
         self._sense()
         self._p2 = change_of(0.0)
         functions: dict[str, Callable[[], object]] = {
@@ -326,12 +326,11 @@ class MujocoBody:
         """The watchdogs after the tick's physics: report each failure as it begins; stop the
         run on a fatal one, or on any that stops under the ``stop`` policy."""
         failing = watchdog.inspect(self)
-        now = set()
+        before = {(v.check, v.what) for v in self.violations}
+        self.violations = failing
         for v in failing:
-            now.add((v.check, v.what))
-            if (v.check, v.what) not in self._violations:
+            if (v.check, v.what) not in before:
                 self._report("watchdog", {"check": v.check, "what": v.what,
                                           "value": round(v.value, 6), "message": v.message})
             if v.fatal or (v.stops and self.settings.watchdog == "stop"):
                 raise SimulationError(v.message)
-        self._violations = now

@@ -8,8 +8,8 @@ fault          what happens (at the start of the tick)
 ``nan``        a NaN in the pet's velocity (the watchdog stops the run: exit 3)
 ``dock_off``   the dock nearest the pet stops charging and its beacon (its odor) goes dark, for good
 ``ball_stuck`` the ball is pinned where it lies (its joint's damping makes it immovable), for good
-``odor_noise`` a burst of sensor noise: every odor sample jitters by 0.05 for 20 ticks
-``wheel_slip`` the wheels' friction drops to a twentieth for 40 ticks
+``odor_noise`` a burst of sensor noise: every odor sample jitters by 0.05 (at least) for 20 ticks
+``wheel_slip`` the wheels' friction drops to a twentieth for 40 ticks (on the contacts too)
 =============  ===================================================================================
 """
 
@@ -33,7 +33,7 @@ def parse(text: str) -> tuple[str, int]:
         ValueError: an unknown name or a bad tick, naming the valid faults.
     """
     name, _, tick = str(text).partition("@")
-    if name not in FAULTS or not tick.isdigit():
+    if name not in FAULTS or not (tick.isascii() and tick.isdigit()):
         raise ValueError(f"--fault must be NAME@TICK with NAME one of {list(FAULTS)} and TICK "
                          f"an integer >= 0, e.g. push@100; got {text!r}")
     return name, int(tick)
@@ -52,14 +52,29 @@ class Faults:
         self.at: dict[int, list[str]] = {}
         for name, tick in faults:
             self.at.setdefault(int(tick), []).append(name)
-        self._undo: dict[int, list[Any]] = {}  # tick -> what to restore then
+        m = body._m
+        self._wheels = [m.geom(n).id for n in ("left_wheel", "right_wheel")]
+        # what a lasting fault changes, as it was before any fault: restored when the last ends
+        self._original: dict[str, Any] = {
+            "odor_noise": body.odor_noise,
+            "wheel_slip": (m.geom_friction[self._wheels].copy(),
+                           m.geom_priority[self._wheels].copy())}
+        self._until: dict[str, int] = {}  # lasting fault -> the tick it ends at
 
     def before(self, tick: int) -> list[dict[str, Any]]:
-        """Apply the faults of ``tick`` (and undo those that end there); their trace details."""
-        for undo in self._undo.pop(tick, []):
-            undo()
+        """Apply the faults of ``tick`` (and end those whose time is up); their trace details.
+
+        A lasting fault applied while it is on extends it; when it ends, what it changed is
+        restored to its value before the first one."""
+        for name, end in list(self._until.items()):
+            if tick >= end:
+                del self._until[name]
+                getattr(self, f"_end_{name}")()
         return [{"fault": name, "detail": getattr(self, f"_{name}")(tick)}
                 for name in self.at.get(tick, [])]
+
+    def _last(self, name: str, tick: int, ticks: int) -> None:
+        self._until[name] = max(self._until.get(name, 0), tick + ticks)
 
     # -- the faults ---------------------------------------------------------------------------
     def _push(self, tick: int) -> str:
@@ -105,21 +120,24 @@ class Faults:
         return "the ball is pinned where it lies"
 
     def _odor_noise(self, tick: int) -> str:
-        b = self.body
-        before = b.odor_noise
-        b.odor_noise = NOISE
-        self._undo.setdefault(tick + NOISE_TICKS, []).append(
-            lambda: setattr(b, "odor_noise", before))
-        return f"odor samples jitter by {NOISE} for {NOISE_TICKS} ticks"
+        noise = max(self._original["odor_noise"], NOISE)
+        self.body.odor_noise = noise
+        self._last("odor_noise", tick, NOISE_TICKS)
+        return f"odor samples jitter by {noise:g} for {NOISE_TICKS} ticks"
+
+    def _end_odor_noise(self) -> None:
+        self.body.odor_noise = self._original["odor_noise"]
 
     def _wheel_slip(self, tick: int) -> str:
-        m = self.body._m
-        wheels = [m.geom(n).id for n in ("left_wheel", "right_wheel")]
-        before = m.geom_friction[wheels].copy()
-        m.geom_friction[wheels] *= SLIP
-
-        def restore() -> None:
-            m.geom_friction[wheels] = before
-
-        self._undo.setdefault(tick + SLIP_TICKS, []).append(restore)
+        m, wheels = self.body._m, self._wheels
+        m.geom_friction[wheels] = self._original["wheel_slip"][0] * SLIP
+        # a contact takes the larger friction of two geoms of equal priority (the floor's):
+        # the wheels outrank the floor while they slip, so their own friction holds
+        m.geom_priority[wheels] = int(m.geom_priority.max()) + 1
+        self._last("wheel_slip", tick, SLIP_TICKS)
         return f"the wheels' friction drops to {SLIP:g} of itself for {SLIP_TICKS} ticks"
+
+    def _end_wheel_slip(self) -> None:
+        m, (friction, priority) = self.body._m, self._original["wheel_slip"]
+        m.geom_friction[self._wheels] = friction
+        m.geom_priority[self._wheels] = priority

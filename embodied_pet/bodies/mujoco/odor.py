@@ -31,7 +31,10 @@ Point = Sequence[float]
 Box = tuple[float, float, float, float]
 """An axis-aligned obstacle's footprint: (x0, y0, x1, y1), m."""
 
-_CLEAR = 1e-6  # m a path's corner points stand off an obstacle's corner
+_CLEAR = 1e-6  # m a path's corner points stand off an obstacle's outline
+_SLABS = ((1.0, 0.0), (0.0, 1.0), (1.0, 1.0), (1.0, -1.0))
+"""The normals of a grown obstacle's outline: its faces and the 45-degree chamfers at its
+corners (an octagon round a box)."""
 
 
 class Obstacles:
@@ -39,10 +42,14 @@ class Obstacles:
 
     Distances are shortest paths over the room's floor round the obstacles grown by ``margin``:
     straight where the segment misses them, else round their corners (a visibility graph), so
-    a path rounds a corner at that distance instead of grazing it. A point within the margin
-    (on an obstacle's skirting) first goes straight out to the margin's edge, so the field is
-    continuous there and leads off the obstacle. A corner outside the room (an obstacle that
-    meets a wall) is not a way round.
+    a path rounds a corner at that distance instead of grazing it. An obstacle is grown to an
+    octagon: its faces moved out by ``margin`` and its corners cut at 45 degrees, ``margin``
+    from the corner, as the skirting rounds them (a square outline reached 1.41 margins out
+    along the diagonal: a pet coming down past an obstacle's end, as its 8 directions of
+    movement bring it, found its nose inside that square and was sent sideways before it could
+    turn the corner). A point within the margin (on an obstacle's skirting) first goes straight
+    out to the margin's edge, so the field is continuous there and leads off the obstacle. A
+    corner outside the room (an obstacle that meets a wall) is not a way round.
 
     Args:
         boxes: the obstacles' footprints.
@@ -53,14 +60,19 @@ class Obstacles:
     def __init__(self, boxes: Sequence[Box], half: tuple[float, float],
                  margin: float = 0.0) -> None:
         self.boxes = tuple(boxes)
-        self.grown = tuple((x0 - margin, y0 - margin, x1 + margin, y1 + margin)
-                           for x0, y0, x1, y1 in self.boxes)
+        m, r2 = margin, margin * math.sqrt(2.0)
+        # per obstacle, the (lo, hi) bounds of a . p over its octagon, for each normal a of _SLABS
+        self.grown = tuple(((x0 - m, x1 + m), (y0 - m, y1 + m), (x0 + y0 - r2, x1 + y1 + r2),
+                            (x0 - y1 - r2, x1 - y0 + r2)) for x0, y0, x1, y1 in self.boxes)
         self._half = half
-        e = _CLEAR
+        e, k = _CLEAR, m * (math.sqrt(2.0) - 1.0)  # k: a vertex's offset along the other axis
         hx, hy = half
-        self.corners = [(x, y) for x0, y0, x1, y1 in self.grown
-                        for x in (x0 - e, x1 + e) for y in (y0 - e, y1 + e)
-                        if abs(x) < hx and abs(y) < hy]
+        vertices = [(cx + sx * (m + e), cy + sy * (k + e)) if first else
+                    (cx + sx * (k + e), cy + sy * (m + e))
+                    for x0, y0, x1, y1 in self.boxes
+                    for cx, sx in ((x0, -1), (x1, 1)) for cy, sy in ((y0, -1), (y1, 1))
+                    for first in (True, False)]
+        self.corners = [(x, y) for x, y in dict.fromkeys(vertices) if abs(x) < hx and abs(y) < hy]
         self._edges = [[math.hypot(a[0] - b[0], a[1] - b[1]) if i != j and self.visible(a, b)
                         else math.inf for j, b in enumerate(self.corners)]
                        for i, a in enumerate(self.corners)]
@@ -69,9 +81,10 @@ class Obstacles:
         """Whether the segment from ``p`` to ``q`` misses every grown obstacle's interior."""
         px, py = p[0], p[1]
         dx, dy = q[0] - px, q[1] - py
-        for x0, y0, x1, y1 in self.grown:
-            t0, t1 = 0.0, 1.0  # Liang-Barsky: the part of the segment inside the box
-            for d, lo, hi, start in ((dx, x0, x1, px), (dy, y0, y1, py)):
+        for bounds in self.grown:
+            t0, t1 = 0.0, 1.0  # Liang-Barsky over the slabs: the part of the segment inside
+            for (ax, ay), (lo, hi) in zip(_SLABS, bounds, strict=True):
+                d, start = ax * dx + ay * dy, ax * px + ay * py
                 if d == 0.0:
                     if not lo < start < hi:
                         t0, t1 = 1.0, 0.0
@@ -92,12 +105,18 @@ class Obstacles:
         edge that is not a wall), and how far it moved; ``p`` itself, 0, outside them."""
         x, y, moved = float(p[0]), float(p[1]), 0.0
         hx, hy = self._half
-        for x0, y0, x1, y1 in self.grown:
-            if not (x0 < x < x1 and y0 < y < y1):
+        for bounds in self.grown:
+            levels = [(ax * x + ay * y, lo, hi)
+                      for (ax, ay), (lo, hi) in zip(_SLABS, bounds, strict=True)]
+            if not all(lo < v < hi for v, lo, hi in levels):
                 continue
-            e = _CLEAR
-            exits = [(x - x0, (x0 - e, y)), (x1 - x, (x1 + e, y)),
-                     (y - y0, (x, y0 - e)), (y1 - y, (x, y1 + e))]
+            exits = []  # straight out through each face: (distance, where to)
+            for (ax, ay), (v, lo, hi) in zip(_SLABS, levels, strict=True):
+                norm = math.hypot(ax, ay)
+                for gap, sign in ((v - lo, -1.0), (hi - v, 1.0)):
+                    d = gap / norm
+                    step = (d + _CLEAR) * sign / norm
+                    exits.append((d, (x + ax * step, y + ay * step)))
             d, (x, y) = min((d, q) for d, q in exits if abs(q[0]) < hx and abs(q[1]) < hy)
             moved += d
         return (x, y), moved

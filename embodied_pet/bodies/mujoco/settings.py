@@ -89,6 +89,9 @@ class MujocoSettings:
         check_one_of("mujoco.start", self.start, STARTS)
         check_one_of("mujoco.odor_flow", self.odor_flow, ODOR_FLOWS)
         check_one_of("mujoco.watchdog", self.watchdog, WATCHDOGS)
+        if not isinstance(self.faults, (list, tuple)):
+            raise ConfigError(f"mujoco.faults must be a list of [name, tick] pairs, e.g. "
+                              f"[[\"push\", 100]]; got {self.faults!r}")
         for fault in self.faults:
             ok = (isinstance(fault, (list, tuple)) and len(fault) == 2 and fault[0] in FAULTS
                   and isinstance(fault[1], int) and not isinstance(fault[1], bool)

@@ -119,12 +119,13 @@ def corner_cove(signs: tuple[int, int]) -> list[float]:
 
 
 def cove_top(signs: tuple[int, int]) -> list[tuple[float, float, float]]:
-    """The three corners (relative to the room's corner) of a cove's sloped top face."""
+    """The three corners (relative to the room's corner) of a cove's sloped top face,
+    counter-clockwise seen from above (its normal points up)."""
     sx, sy = signs
     reach, inside = COVE_REACH, _INSIDE
     top = cove_height() * (1 + 2 * inside / reach)  # the plane continued to (-inside, -inside)
-    return [(sx * inside, sy * inside, top), (-sx * (reach + inside), sy * inside, 0.0),
-            (sx * inside, -sy * (reach + inside), 0.0)]
+    feet = [(-sx * (reach + inside), sy * inside, 0.0), (sx * inside, -sy * (reach + inside), 0.0)]
+    return [(sx * inside, sy * inside, top), *(feet if sx * sy > 0 else feet[::-1])]
 
 
 def obstacle_hull(half: tuple[float, float], arc_points: int = 5) -> list[float]:

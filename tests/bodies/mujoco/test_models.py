@@ -151,15 +151,15 @@ def test_the_xmls_skirting_is_the_one_the_code_builds_for_the_default_room() -> 
         np.testing.assert_allclose(a.pos, b.pos, atol=1e-5)  # the XML has 6 digits
         np.testing.assert_allclose(a.size, b.size, atol=1e-5)
         np.testing.assert_allclose(a.quat, b.quat, atol=1e-5)
-    for corner in CORNERS:
-        a, b = xml.geom(f"cove_{corner}"), built.geom(f"cove_{corner}")
-        np.testing.assert_allclose(a.pos, b.pos, atol=1e-5)
-        np.testing.assert_allclose(a.quat, b.quat, atol=1e-5)
+    for corner in CORNERS:  # a mesh's frame is its principal axes: compare where it lies
         verts = []
         for m in (xml, built):
-            i = m.mesh(f"cove_{corner}").id
+            d = mujoco.MjData(m)
+            mujoco.mj_kinematics(m, d)
+            g, i = m.geom(f"cove_{corner}").id, m.mesh(f"cove_{corner}").id
             start, n = m.mesh_vertadr[i], m.mesh_vertnum[i]
-            verts.append(np.sort(m.mesh_vert[start:start + n], axis=0))
+            world = m.mesh_vert[start:start + n] @ d.geom_xmat[g].reshape(3, 3).T + d.geom_xpos[g]
+            verts.append(world[np.lexsort(world.round(4).T)])  # whole vertices, in one order
         np.testing.assert_allclose(*verts, atol=1e-5)
 
 
