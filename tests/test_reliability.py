@@ -160,13 +160,14 @@ def test_without_keep_failed_a_failed_run_leaves_nothing(tmp_path):
 # -- signals, locks, debris ---------------------------------------------------------------------
 
 def _session_alive(sid: int) -> list[int]:
+    """The processes of session ``sid``, zombies (exited, never waited for) included."""
     alive = []
     for stat in Path("/proc").glob("[0-9]*/stat"):
         try:
             fields = stat.read_text().rsplit(")", 1)[1].split()
         except OSError:
             continue
-        if fields[0] != "Z" and int(fields[3]) == sid:
+        if int(fields[3]) == sid:
             alive.append(int(stat.parent.name))
     return alive
 
@@ -192,8 +193,7 @@ def test_sigterm_and_sighup_stop_the_run_ffmpeg_included_and_leave_nothing(tmp_p
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == code, err
     assert f"interrupted ({signal.Signals(sig).name}); nothing was written" in err
-    time.sleep(0.3)
-    assert _session_alive(proc.pid) == []  # ffmpeg is gone too
+    assert _session_alive(proc.pid) == []  # ffmpeg is gone too, and was waited for
     assert list(tmp_path.iterdir()) == []
 
 

@@ -10,13 +10,15 @@ bounded queue, so memory stays flat when the encoder falls behind); a thread fee
 ffmpeg process (imageio-ffmpeg), so simulation, rendering and encoding overlap. The file is
 written under a hidden temporary name beside ``path`` and renamed to ``path`` only by
 :meth:`VideoWriter.close`; :meth:`VideoWriter.abort` (or an exception inside a ``with`` block)
-kills ffmpeg and deletes the partial file, so a broken mp4 never appears at ``path``.
+kills ffmpeg, waits for it to exit (no zombie outlives the writer) and deletes the partial
+file, so a broken mp4 never appears at ``path``.
 """
 
 from __future__ import annotations
 
 import os
 import queue
+import subprocess
 import threading
 import uuid
 from collections.abc import Callable
@@ -43,6 +45,20 @@ resized, so the cheapest scaler only affects the chroma's halving: 2.6 -> 1.7 ms
 640x480 frame with x264's look-ahead off (measured with scripts/bench_render.py)."""
 
 _STOP = object()
+REAP_SECONDS = 5.0
+"""How long an aborted writer waits for the killed ffmpeg to exit."""
+
+
+def _ffmpeg_process(gen: Any) -> subprocess.Popen[bytes] | None:
+    """The ffmpeg process behind a started imageio-ffmpeg ``write_frames`` generator, or None.
+
+    imageio-ffmpeg kills ffmpeg on an abort but does not wait for it, which leaves a zombie
+    until the Python process exits; the writer waits for it itself. The generator's frame is
+    the only handle imageio-ffmpeg gives, so anything unexpected there just means no wait.
+    """
+    frame = getattr(gen, "gi_frame", None)
+    proc = frame.f_locals.get("p") if frame is not None else None
+    return proc if isinstance(proc, subprocess.Popen) else None
 
 
 def _yield_cpu(tid: int) -> None:
@@ -151,6 +167,7 @@ class VideoWriter:
         self._error: BaseException | None = None
         self._aborting = False
         self._closed = False
+        self._ffmpeg: subprocess.Popen[bytes] | None = None
         self._gen = imageio_ffmpeg.write_frames(
             str(self.tmp), self.size, fps=fps, codec="libx264", pix_fmt_in="rgb24",
             pix_fmt_out="yuv420p", quality=None, macro_block_size=MACRO_BLOCK,
@@ -172,6 +189,7 @@ class VideoWriter:
             # scheduling, so on a busy machine it takes the cycles the renderer leaves idle.
             _yield_cpu(threading.get_native_id())
             gen.send(None)  # starts ffmpeg
+            self._ffmpeg = _ffmpeg_process(gen)
         except BaseException as err:  # noqa: BLE001 - re-raised in the caller
             self._error = err
             return
@@ -199,6 +217,15 @@ class VideoWriter:
             pass
         except BaseException as err:  # noqa: BLE001
             self._error = self._error or err
+        self._reap()
+
+    def _reap(self) -> None:
+        """Waits for a killed ffmpeg to exit, so that no zombie is left behind."""
+        if self._ffmpeg is not None:
+            try:
+                self._ffmpeg.wait(REAP_SECONDS)
+            except subprocess.TimeoutExpired:
+                self._ffmpeg.kill()
 
     # -- the caller's side --------------------------------------------------------------------
     def write(self, frame: np.ndarray, finish: Callable[[np.ndarray], Any] | None = None) -> None:

@@ -133,6 +133,26 @@ def test_an_exception_inside_the_writer_block_deletes_the_partial_file(
     assert list(tmp_path.iterdir()) == []
 
 
+def _process_state(pid: int) -> str | None:
+    """A process's state letter from /proc ('Z' for a zombie), or None if there is none."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return None
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs Linux's /proc")
+def test_an_aborted_writer_leaves_no_ffmpeg_not_even_a_zombie(tmp_path: Path) -> None:
+    writer = VideoWriter(tmp_path / "v.mp4", SIZE, 30)
+    for frame in frames(5):
+        writer.write(frame)
+    ffmpeg = writer._ffmpeg
+    assert ffmpeg is not None and _process_state(ffmpeg.pid) not in (None, "Z")
+    writer.abort()
+    assert _process_state(ffmpeg.pid) is None
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_the_file_appears_under_its_name_only_when_closed(tmp_path: Path) -> None:
     writer = VideoWriter(tmp_path / "v.mp4", SIZE, 30)
     for frame in frames(5):
