@@ -24,6 +24,7 @@ from embodied_pet.errors import (
     ConfigError,
     Interrupted,
     SimulationError,
+    check_one_of,
 )
 
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
@@ -52,7 +53,8 @@ def _add_run_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", type=Path, help="run folder (default runs/<body>-seed<seed>-<time>)")
     p.add_argument("--config", type=Path, help="JSON file with configuration fields to override")
     p.add_argument("--layout", help="grid layout: open (default) or wall")
-    p.add_argument("--room", help="MuJoCo room variant (default, blocked, three_docks, small)")
+    p.add_argument("--room", help="the body's room: MuJoCo default, blocked, three_docks, small; "
+                                  "grid open (default) or wall, as --layout")
     p.add_argument("--play-off", type=float, default=None,
                    help="also switch play off when play falls to this level (default: only when "
                         "hunger preempts; 0.0 can deadlock, see the README)")
@@ -158,6 +160,22 @@ def _add_validate_options(p: argparse.ArgumentParser) -> None:
     _add_debug(p)
 
 
+def _set_room(cfg: dict[str, Any], room: str) -> None:
+    """The run's body's room: a MuJoCo room variant or a grid layout (``default``: its own)."""
+    from embodied_pet.validate.jobs import DEFAULT_ROOM, resolve_room, rooms_of
+
+    body = cfg["body"]
+    if body not in ("grid", "mujoco"):
+        return  # validation names the bad body
+    rooms = rooms_of(body)
+    check_one_of(f"--room (of the {body} body)", room,
+                 rooms if DEFAULT_ROOM in rooms else (DEFAULT_ROOM, *rooms))
+    if body == "grid":
+        cfg["grid"]["layout"] = resolve_room(body, room)
+    else:
+        cfg["mujoco"]["room"] = resolve_room(body, room)
+
+
 def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
     """Defaults, then the config file, then the command-line options; validated."""
     cfg = config_mod.resolve(args.config, args.library)
@@ -168,7 +186,10 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
     if args.layout is not None:
         cfg["grid"]["layout"] = args.layout
     if args.room is not None:
-        cfg["mujoco"]["room"] = args.room
+        if args.command == "compare":  # both bodies: --room is the MuJoCo pet's, --layout the grid's
+            cfg["mujoco"]["room"] = args.room
+        else:
+            _set_room(cfg, args.room)
     if args.play_off is not None:
         cfg["arbiter"]["play_off"] = args.play_off
     if args.trace is not None:

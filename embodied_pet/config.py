@@ -234,6 +234,11 @@ def validate(cfg: dict[str, Any]) -> dict[str, Any]:
         raise ConfigError(f"fault {late[0]} comes after the run's last tick ({cfg['ticks'] - 1}): "
                           "give a tick below ticks")
     _validate_record(cfg["record"])
+    stretch, ticks = cfg["record"]["video_ticks"], cfg["ticks"]
+    if cfg["record"]["video"] and stretch is not None and stretch[1] > ticks:
+        raise ConfigError(f"record.video_ticks {stretch[0]}:{stretch[1]} ends after the run "
+                          f"({ticks} ticks, the last is {ticks - 1}): give A < B <= {ticks}, "
+                          "or more --ticks")
     return cfg
 
 

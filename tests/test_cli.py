@@ -43,6 +43,9 @@ def test_a_grid_run_writes_every_artifact(tmp_path):
     (["--camera", "ceiling"], "record.camera"),
     (["--video-every", "0"], "video_every"),
     (["--quality", "ultra"], "record.quality"),
+    (["--room", "blocked"], "--room (of the grid body) must be one of ['default', 'open', 'wall']"),
+    (["--ticks", "50", "--video-ticks", "40:60"], "video_ticks 40:60 ends after the run (50 ticks"),
+    (["--ticks", "50", "--video-ticks", "60:70"], "video_ticks 60:70 ends after the run"),
 ])
 def test_bad_input_exits_2_with_one_line_and_no_folder(tmp_path, args, field):
     out = tmp_path / "run"
@@ -146,3 +149,18 @@ def test_a_second_run_into_the_same_folder_replaces_the_first_whole(tmp_path):
     assert not (out / "video.mp4").exists()  # no stale file from the first run
     assert len((out / "episode.csv").read_text().splitlines()) == 21
     assert [p.name for p in tmp_path.iterdir()] == ["run"]  # no temporary folders left
+
+
+@pytest.mark.parametrize("room,layout", [("wall", "wall"), ("default", "open")])
+def test_room_names_the_grid_layout_for_a_grid_run(tmp_path, room, layout):
+    out = tmp_path / "run"
+    res = cli("run", "--body", "grid", "--room", room, "--ticks", "5", "--no-video", "--no-rerun",
+              "--quiet", "--out", str(out))
+    assert res.returncode == 0, res.stderr
+    assert json.loads((out / "config.json").read_text())["config"]["grid"]["layout"] == layout
+
+
+def test_a_compare_clip_past_the_run_exits_2_before_any_work(tmp_path):
+    res = cli("compare", "--ticks", "30", "--video-ticks", "20:40", "--out", str(tmp_path / "c"))
+    assert res.returncode == 2 and "video_ticks 20:40 ends after the run" in res.stderr
+    assert list(tmp_path.iterdir()) == []

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -86,6 +87,45 @@ def test_a_full_disk_exits_2_and_leaves_nothing(tmp_path, monkeypatch, capsys):
     assert list(tmp_path.iterdir()) == []
 
 
+def _file_size_limit(limit: int):
+    """A child's ``preexec_fn``: files may grow to ``limit`` bytes (``ulimit -f``), so writes
+    past it fail (EFBIG) the way they fail on a full disk, for rerun and ffmpeg as for us."""
+    import resource
+
+    return lambda: resource.setrlimit(resource.RLIMIT_FSIZE,
+                                      (limit, resource.getrlimit(resource.RLIMIT_FSIZE)[1]))
+
+
+@pytest.mark.parametrize("args", [
+    # rerun's writer fails mid-run (recording.rrd passes the limit, episode.csv does not): rerun
+    # once hung for good on closing, or left a truncated recording with exit 0
+    ["--no-video", "--trace", "off", "--ticks", "1500"],
+    # ffmpeg fails: its own lines and imageio-ffmpeg's many-line broken pipe once reached stderr
+    ["--no-rerun", "--trace", "off", "--ticks", "600"],
+])
+def test_a_writer_that_cannot_write_exits_2_with_one_line_and_leaves_nothing(tmp_path, args):
+    out = tmp_path / "runs" / "run"
+    res = cli("run", "--body", "grid", "--quiet", "--out", str(out), *args,
+              preexec_fn=_file_size_limit(300_000), timeout=120)
+    assert res.returncode == EXIT_BAD_INPUT
+    assert "a file would pass the file size limit (ulimit -f)" in one_line(res)
+    assert list(out.parent.iterdir()) == []
+
+
+def test_a_run_that_cannot_write_its_lock_sweeps_dead_runs_and_leaves_no_lock(tmp_path):
+    """Nothing can be written (as on a full disk): the run still removes what a killed run left
+    (its temporary folder may be what fills the disk), then refuses in one line."""
+    dead = tmp_path / ".old.a1b2c3.tmp"
+    dead.mkdir()
+    (dead / ".embodied-pet-owner").write_text("999999\n")
+    (dead / "episode.csv").write_text("tick\n" * 1000)
+    (tmp_path / ".old.embodied-pet.lock").write_text("999999\n")
+    res = cli(*GRID, "--ticks", "5", "--out", str(tmp_path / "run"),
+              preexec_fn=_file_size_limit(1), timeout=60)
+    assert res.returncode == EXIT_BAD_INPUT and "file size limit" in one_line(res)
+    assert list(tmp_path.iterdir()) == []
+
+
 def _models(tmp_path: Path, edit) -> Path:
     folder = tmp_path / "models"
     folder.mkdir()
@@ -95,22 +135,26 @@ def _models(tmp_path: Path, edit) -> Path:
     return folder
 
 
-@pytest.mark.parametrize("case,edit", [
-    ("missing", None),
-    ("broken", lambda f: (f / "pet.xml").write_text((f / "pet.xml").read_text() + "<geom")),
+@pytest.mark.parametrize("case,edit,says", [
+    ("missing", None, "holds no scene.xml"),
+    ("broken", lambda f: (f / "pet.xml").write_text((f / "pet.xml").read_text() + "<geom"), ""),
     ("nan", lambda f: (f / "pet.xml").write_text(
-        (f / "pet.xml").read_text().replace('mass="1.4"', 'mass="nan"'))),
+        (f / "pet.xml").read_text().replace('mass="1.4"', 'mass="nan"')), ""),
     ("pet-less", lambda f: (f / "scene.xml").write_text(
-        (f / "scene.xml").read_text().replace('<include file="pet.xml"/>', ""))),
+        (f / "scene.xml").read_text().replace('<include file="pet.xml"/>', "")),
+     "the scene has no body named 'pet'"),
+    ("dock-less", lambda f: (f / "room.xml").write_text(re.sub(
+        r'<body name="dock_\d".*?</body>', "", (f / "room.xml").read_text(), flags=re.DOTALL)),
+     "the scene has no body named 'dock_0'"),
 ])
-def test_models_that_cannot_be_used_exit_2_naming_the_folder(tmp_path, case, edit):
+def test_models_that_cannot_be_used_exit_2_naming_the_folder(tmp_path, case, edit, says):
     folder = tmp_path / "nowhere" if edit is None else _models(tmp_path, edit)
     out = tmp_path / "run"
     res = cli("run", "--ticks", "5", "--no-video", "--no-rerun", "--quiet", "--out", str(out),
               env={"EMBODIED_PET_MODELS": str(folder)})
     assert res.returncode == EXIT_BAD_INPUT
     line = one_line(res)
-    assert str(folder) in line and "EMBODIED_PET_MODELS" in line
+    assert str(folder) in line and "EMBODIED_PET_MODELS" in line and says in line
     assert not out.exists() and debris(tmp_path) == []
 
 

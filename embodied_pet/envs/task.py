@@ -82,7 +82,9 @@ def task_config(config: Mapping[str, Any] | str | Path | None = None, *, body: s
     if room is None:
         name = cfg["grid"]["layout"] if body == "grid" else cfg["mujoco"]["room"]
     else:
-        check_one_of(f"room (of the {body} body)", room, (DEFAULT_ROOM, *rooms_of(body)))
+        rooms = rooms_of(body)
+        check_one_of(f"room (of the {body} body)", room,
+                     rooms if DEFAULT_ROOM in rooms else (DEFAULT_ROOM, *rooms))
         name = resolve_room(body, room)
         assert name is not None
     cfg = job_config(cfg, body, name, cfg["seed"] if seed is None else seed,

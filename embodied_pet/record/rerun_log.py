@@ -13,6 +13,8 @@ Timelines: ``tick`` (sequence) and ``sim_time`` (duration, s). Open with ``rerun
 
 from __future__ import annotations
 
+import ctypes
+import errno
 import hashlib
 import io
 import json
@@ -34,6 +36,7 @@ from rerun.components import FillMode, InterpolationMode
 from embodied_pet.record.colours import need_colour
 from embodied_pet.record.explain import event_text
 from embodied_pet.record.rerun_scene import Scene, for_body, split_poses
+from embodied_pet.record.run_folder import write_failure
 
 APPLICATION_ID = "embodied_pet"
 FrameSource = Callable[[], np.ndarray | None]
@@ -41,6 +44,12 @@ L = rr.TextLogLevel
 EVENT_LEVELS = {"conflict": L.WARN, "adaptation": L.INFO, "step_failed": L.ERROR,
                 "step_preempted": L.INFO, "process_on": L.INFO, "process_off": L.INFO}
 SOLID = FillMode.Solid
+FLUSH_SECONDS = 10.0
+"""How long finishing a recording waits for rerun to write what it holds to recording.rrd."""
+ABORT_FLUSH_SECONDS = 1.0
+"""How long aborting one waits (its file is deleted anyway)."""
+RRD_FOOTER_MAGIC = b"RRF2FOOT"
+"""How a complete rrd file (rerun 0.41, written with its footer) ends, before a 4-byte version."""
 
 
 def recording_id(cfg: dict[str, Any]) -> str:
@@ -159,14 +168,18 @@ class RerunRecorder:
             for name, (_, level) in self._thresholds.items():
                 rec.send_columns(f"needs/thresholds/{name}", _index(ticks, times),
                                  rr.Scalars.columns(scalars=np.full(2, level)))
-        rec.flush()
-        rec.disconnect()
         self._rec = None
+        failure = _close(rec, FLUSH_SECONDS)
+        assert self.path is not None
+        if failure is None and not _complete(self.path):
+            failure = "the file ends before its footer"  # rerun may lose a failed write silently
+        if failure is not None:
+            raise _write_error(self.path, failure)
 
     def abort(self) -> None:
         """Close the stream and remove the partial file."""
         if self._rec is not None:
-            self._rec.disconnect()
+            _close(self._rec, ABORT_FLUSH_SECONDS)
             self._rec = None
         if self.path is not None:
             self.path.unlink(missing_ok=True)
@@ -305,6 +318,40 @@ class RerunRecorder:
                          rr.TextLog.columns(text=[event_text(e) for e in self._events],
                                             level=[EVENT_LEVELS[e["kind"]] for e in self._events]))
         self._events.clear()
+
+
+def _close(rec: rr.RecordingStream, timeout: float) -> str | None:
+    """Flushes and closes a recording stream; returns why rerun could not write it, or None.
+
+    When rerun's file writer fails (a full disk), whatever flushes the stream again waits for
+    good (rerun 0.41): ``disconnect``, the stream's destructor and rerun's exit hook, which
+    also ignore signals. Such a stream is abandoned: kept alive, and rerun's exit hook removed
+    (every recording the project makes is closed here, none relies on it).
+    """
+    try:
+        rec.flush(timeout_sec=timeout)
+    except Exception as exc:  # noqa: BLE001 - rerun raises RuntimeError, its text says why
+        ctypes.pythonapi.Py_IncRef(ctypes.py_object(rec))
+        rr.unregister_shutdown()
+        return str(exc)
+    rec.disconnect()
+    return None
+
+
+def _complete(path: Path) -> bool:
+    """Whether the rrd file at ``path`` ends with its footer (rerun wrote all of it)."""
+    try:
+        with path.open("rb") as f:
+            f.seek(-(len(RRD_FOOTER_MAGIC) + 4), os.SEEK_END)
+            return f.read(len(RRD_FOOTER_MAGIC)) == RRD_FOOTER_MAGIC
+    except OSError:
+        return False
+
+
+def _write_error(path: Path, failure: str) -> OSError:
+    """The OSError behind rerun's failing to write ``path`` (its message names no errno)."""
+    code = write_failure(path) or errno.EIO
+    return OSError(code, f"{os.strerror(code)} (rerun: {failure})", path.name)
 
 
 def _index(ticks: np.ndarray, times: np.ndarray) -> list[rr.TimeColumn]:

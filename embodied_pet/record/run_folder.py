@@ -35,8 +35,33 @@ LOCK_SUFFIX = ".embodied-pet.lock"
 _TMP_SUFFIX = ".tmp"
 
 
-_DISK_ERRORS = frozenset({errno.ENOSPC, errno.EROFS, errno.EDQUOT, errno.EACCES, errno.EPERM})
+_DISK_ERRORS = frozenset({errno.ENOSPC, errno.EROFS, errno.EDQUOT, errno.EACCES, errno.EPERM,
+                          errno.EFBIG, errno.EIO})
 """Errors of the file system a run writes to (as opposed to a bug, or a file the user named)."""
+
+
+def write_failure(path: Path, spare: int = 1 << 20) -> int | None:
+    """The errno behind a failed write to ``path`` by a writer that does not say (ffmpeg,
+    rerun): ENOSPC when its file system has less than ``spare`` bytes left, EFBIG when the file
+    has reached the file size limit (``ulimit -f``), else None."""
+    try:
+        st = os.statvfs(path.parent)
+        if st.f_bavail * st.f_frsize < spare:
+            return errno.ENOSPC
+        size = path.stat().st_size
+    except OSError:
+        return None
+    return errno.EFBIG if size >= _file_size_limit() - spare else None
+
+
+def _file_size_limit() -> float:
+    """The process's file size limit in bytes (``ulimit -f``); infinite where there is none."""
+    try:
+        import resource
+    except ImportError:  # not a Unix
+        return float("inf")
+    soft = resource.getrlimit(resource.RLIMIT_FSIZE)[0]
+    return float("inf") if soft == resource.RLIM_INFINITY else float(soft)
 
 
 def _os_error(exc: OSError, path: Path) -> ConfigError:
@@ -45,7 +70,9 @@ def _os_error(exc: OSError, path: Path) -> ConfigError:
            errno.EACCES: "permission denied", errno.EPERM: "permission denied",
            errno.ENOTDIR: "a part of the path is a file, not a folder",
            errno.EEXIST: "a file is in the way", errno.EDQUOT: "the disk quota is exceeded",
-           errno.ENAMETOOLONG: "the name is too long"}.get(exc.errno or 0,
+           errno.ENAMETOOLONG: "the name is too long",
+           errno.EFBIG: "a file would pass the file size limit (ulimit -f)",
+           errno.EIO: "an input/output error"}.get(exc.errno or 0,
                                                           exc.strerror or str(exc))
     return ConfigError(f"cannot write the run folder {str(path)!r}: {why}"
                        f"{f' ({exc.filename})' if exc.filename else ''}; free space, fix the "
@@ -59,8 +86,10 @@ class _Lock:
         self.path = path
         self.file: IO[str] | None = None
 
-    def acquire(self) -> bool:
-        """Take the lock; False if a live process holds it."""
+    def acquire(self, claim: bool = True) -> bool:
+        """Take the lock; False if a live process holds it. ``claim``: write our PID into it
+        (a sweeper that only removes a dead run's lock writes nothing, so it works on a full
+        disk too)."""
         while True:
             f = open(self.path, "a+")  # noqa: SIM115 - held for the whole run
             try:
@@ -72,11 +101,21 @@ class _Lock:
                 same = os.stat(self.path).st_ino == os.fstat(f.fileno()).st_ino
             except FileNotFoundError:
                 same = False
+            if same and not claim:
+                self.file = f
+                return True
             if same:
-                f.seek(0)
-                f.truncate()
-                f.write(f"{os.getpid()}\n")
-                f.flush()
+                try:
+                    f.seek(0)
+                    f.truncate()
+                    f.write(f"{os.getpid()}\n")
+                    f.flush()
+                except OSError:  # a full disk: leave no lock file behind
+                    with contextlib.suppress(OSError):
+                        self.path.unlink()
+                    with contextlib.suppress(OSError):
+                        f.close()
+                    raise
                 self.file = f
                 return True
             f.close()
@@ -118,20 +157,29 @@ def sweep(parent: Path) -> list[Path]:
         entries = [p for p in parent.iterdir() if p.name.startswith(".")]
     except OSError:
         return removed
-    for path in entries:
-        if path.name.endswith(LOCK_SUFFIX) and path.is_file():
-            lock = _Lock(path)
-            if lock.acquire():
-                lock.release()  # removes it
-                removed.append(path)
     candidates = [p for p in entries if p.name.endswith(_TMP_SUFFIX) and (p / OWNER).is_file()]
-    for folder in candidates:
+    for folder in candidates:  # folders first: they hold the space
         lock = _Lock(folder / OWNER)
-        if lock.acquire():  # nobody holds it: its run is gone
+        if _acquire_quietly(lock):  # nobody holds it: its run is gone
             lock.release(remove=False)
             shutil.rmtree(folder, ignore_errors=True)
             removed.append(folder)
+    for path in entries:
+        if path.name.endswith(LOCK_SUFFIX) and path.is_file():
+            lock = _Lock(path)
+            if _acquire_quietly(lock):
+                lock.release()  # removes it
+                removed.append(path)
     return removed
+
+
+def _acquire_quietly(lock: _Lock) -> bool:
+    """Take a lock to remove what it guards, writing nothing; False if a live run holds it or
+    the file system refuses (sweeping is best effort)."""
+    try:
+        return lock.acquire(claim=False)
+    except OSError:
+        return False
 
 
 class RunFolder:
@@ -164,8 +212,8 @@ class RunFolder:
     def __enter__(self) -> Self:
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
+            sweep(self.path.parent)  # first: a dead run's files may be what fills the disk
             self._claim()
-            sweep(self.path.parent)
             tmp = Path(tempfile.mkdtemp(prefix=f".{self.path.name}.", suffix=_TMP_SUFFIX,
                                         dir=self.path.parent))
             self.tmp = tmp

@@ -28,6 +28,8 @@ from typing import Any, Self
 
 import numpy as np
 
+from embodied_pet.record.run_folder import write_failure
+
 PRESETS = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower",
            "veryslow")
 """libx264 speed presets, fastest first."""
@@ -171,7 +173,7 @@ class VideoWriter:
         self._gen = imageio_ffmpeg.write_frames(
             str(self.tmp), self.size, fps=fps, codec="libx264", pix_fmt_in="rgb24",
             pix_fmt_out="yuv420p", quality=None, macro_block_size=MACRO_BLOCK,
-            ffmpeg_log_level="error", output_params=params)
+            ffmpeg_log_level="quiet", output_params=params)
         started = threading.Event()
         self._thread = threading.Thread(target=self._encode, args=(started,),
                                         name=f"video:{self.path.name}", daemon=True)
@@ -191,7 +193,7 @@ class VideoWriter:
             gen.send(None)  # starts ffmpeg
             self._ffmpeg = _ffmpeg_process(gen)
         except BaseException as err:  # noqa: BLE001 - re-raised in the caller
-            self._error = err
+            self._error = self._explain(err)
             return
         finally:
             started.set()
@@ -207,7 +209,7 @@ class VideoWriter:
                     finish(frame)
                 gen.send(frame)
             except BaseException as err:  # noqa: BLE001 - re-raised in the caller
-                self._error = err
+                self._error = self._explain(err)
         try:
             if self._aborting or self._error is not None:
                 gen.throw(_Abort())
@@ -216,8 +218,24 @@ class VideoWriter:
         except _Abort:
             pass
         except BaseException as err:  # noqa: BLE001
-            self._error = self._error or err
+            self._error = self._error or self._explain(err)
         self._reap()
+
+    def _explain(self, err: BaseException) -> BaseException:
+        """The error to raise for an encoder failure. ffmpeg runs quiet (its lines would break
+        the one-line error), so a cause the file system shows, a full disk or the file size
+        limit, is named instead of the broken pipe to ffmpeg; imageio-ffmpeg's many-line
+        message becomes one line."""
+        if not isinstance(err, Exception):
+            return err
+        code = write_failure(self.tmp)
+        if code is not None:
+            return OSError(code, os.strerror(code), self.path.name)
+        text = str(err)
+        if "FFMPEG COMMAND" in text:
+            return RuntimeError(f"ffmpeg stopped encoding {self.path.name}: "
+                                f"{text.strip().splitlines()[0]}")
+        return err
 
     def _reap(self) -> None:
         """Waits for a killed ffmpeg to exit, so that no zombie is left behind."""

@@ -175,6 +175,8 @@ def test_an_unknown_body_room_or_task_names_it_and_the_allowed_ones(kwargs, name
     with pytest.raises(ConfigError) as err:
         gymnasium.make(ENV_ID, **kwargs)
     assert all(text in str(err.value) for text in named), str(err.value)
+    allowed = str(err.value).split("one of ")[1]
+    assert all(allowed.count(text) == 1 for text in named[1:]), allowed  # each listed once
 
 
 def test_an_unknown_render_mode_names_it_and_the_allowed_ones() -> None:

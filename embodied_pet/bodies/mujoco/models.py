@@ -11,6 +11,7 @@ import importlib.resources
 import math
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from dm_control import mjcf
@@ -113,6 +114,14 @@ CORNERS = {"north_east": (1, 1), "north_west": (-1, 1), "south_west": (-1, -1),
 """A room's corners by name: their direction from its centre."""
 
 
+def _required(root: mjcf.RootElement, kind: str, name: str) -> Any:
+    """The scene's element ``name`` of ``kind``; ValueError naming it if the scene has none."""
+    element = root.find(kind, name)
+    if element is None:
+        raise ValueError(f"the scene has no {kind} named {name!r}")
+    return element
+
+
 def _place_cove(root: mjcf.RootElement, name: str, signs: tuple[int, int],
                 corner: tuple[float, float]) -> None:
     """Poses the cove geom and mesh ``name`` at ``corner``, adding them when the XML has none."""
@@ -150,7 +159,7 @@ def build_scene(spec: RoomSpec | None = None) -> mjcf.RootElement:
     hx, hy = spec.size[0] / 2, spec.size[1] / 2
     t, h = WALL_THICKNESS / 2, WALL_HEIGHT / 2
 
-    root.find("geom", "floor").size = [hx + 1.0, hy + 1.0, 0.05]
+    _required(root, "geom", "floor").size = [hx + 1.0, hy + 1.0, 0.05]
     walls = {
         "wall_north": ((0.0, hy + t, h), (hx + 2 * t, t, h)),
         "wall_south": ((0.0, -hy - t, h), (hx + 2 * t, t, h)),
@@ -158,14 +167,14 @@ def build_scene(spec: RoomSpec | None = None) -> mjcf.RootElement:
         "wall_west": ((-hx - t, 0.0, h), (t, hy + 2 * t, h)),
     }
     for name, (pos, size) in walls.items():
-        wall = root.find("geom", name)
+        wall = _required(root, "geom", name)
         wall.pos, wall.size = list(pos), list(size)
     for side, ramp in room_ramps((hx, hy)).items():
         _place_ramp(root, f"skirting_{side}", ramp)
     for corner, (sx, sy) in CORNERS.items():
         _place_cove(root, f"cove_{corner}", (sx, sy), (sx * hx, sy * hy))
 
-    template = root.find("body", "dock_0")
+    template = _required(root, "body", "dock_0")
     index = 0
     while (body := root.find("body", f"dock_{index}")) is not None:
         if index >= len(spec.docks):
@@ -188,13 +197,13 @@ def build_scene(spec: RoomSpec | None = None) -> mjcf.RootElement:
         root.worldbody.add("geom", name=f"obstacle_{i}_skirting", dclass="skirting", type="mesh",
                            mesh=f"obstacle_{i}_skirting", pos=[cx, cy, 0.0])
 
-    root.find("body", "ball").pos = [spec.ball[0], spec.ball[1], BALL_RADIUS]
+    _required(root, "body", "ball").pos = [spec.ball[0], spec.ball[1], BALL_RADIUS]
     x, y, heading = spec.pet_start
-    pet = root.find("body", "pet")
+    pet = _required(root, "body", "pet")
     pet.pos = [x, y, PET_REST_HEIGHT]
     pet.quat = [math.cos(heading / 2), 0.0, 0.0, math.sin(heading / 2)]
 
-    camera = root.find("camera", "overview")
+    camera = _required(root, "camera", "overview")
     camera.pos, camera.xyaxes = _overview_pose(spec.size, camera.fovy or 45.0)
     return root
 
