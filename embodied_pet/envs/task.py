@@ -259,8 +259,10 @@ class PetTask:
         return None
 
     def _close_episode(self) -> None:
-        if self._frames is not None and self.physics is not None:
-            self.physics.free()  # its GL context; the body is not used again
+        if self.physics is not None:
+            # its GL contexts, ours or a caller's physics.render(): left to dm_control's exit
+            # hook, OSMesa's would be freed after the executor it needs has shut down
+            self.physics.free()  # the body is not used again
         self._frames, self._frame = None, None
         self._trail.clear()
         close = getattr(self.body, "close", None)

@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import ctypes.util
+import os
+import subprocess
+import sys
+
 import dm_env
 import numpy as np
 import pytest
@@ -117,3 +122,17 @@ def test_episode_seeds_follow_the_same_sequence_as_the_gymnasium_envs() -> None:
         dm_seeds.append(dm.task.seed)
         gym_seeds.append(gym.reset()[1]["seed"])
     assert dm_seeds == gym_seeds and dm_seeds[0] == 9 and len(set(dm_seeds)) == 3
+
+
+@pytest.mark.skipif(ctypes.util.find_library("OSMesa") is None, reason="needs libosmesa6")
+def test_closing_frees_a_callers_render_context_so_the_exit_is_quiet_under_osmesa() -> None:
+    """physics.render() called by the user makes a GL context dm_control would free in its exit
+    hook, after the executor OSMesa needs has shut down (a traceback at exit); close frees it."""
+    script = ("from embodied_pet import suite\n"
+              "env = suite.load(body='mujoco', room='small')\n"
+              "env.reset()\n"
+              "assert env.physics.render(120, 160).shape == (120, 160, 3)\n"
+              "env.close()\n")
+    res = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                         env={**os.environ, "MUJOCO_GL": "osmesa"}, timeout=120, check=False)
+    assert res.returncode == 0 and "Traceback" not in res.stderr, res.stderr
