@@ -134,5 +134,6 @@ def test_closing_frees_a_callers_render_context_so_the_exit_is_quiet_under_osmes
               "assert env.physics.render(120, 160).shape == (120, 160, 3)\n"
               "env.close()\n")
     res = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                         env={**os.environ, "MUJOCO_GL": "osmesa"}, timeout=120, check=False)
+                         env={**{k: v for k, v in os.environ.items() if k != "PYOPENGL_PLATFORM"},
+                              "MUJOCO_GL": "osmesa"}, timeout=120, check=False)
     assert res.returncode == 0 and "Traceback" not in res.stderr, res.stderr
