@@ -188,6 +188,8 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
     if args.room is not None:
         if args.command == "compare":  # both bodies: --room is the MuJoCo pet's, --layout the grid's
             cfg["mujoco"]["room"] = args.room
+        elif args.layout is not None and cfg["body"] == "grid":
+            raise ConfigError("give the grid's room as --room or as --layout, not both")
         else:
             _set_room(cfg, args.room)
     if args.play_off is not None:

@@ -46,6 +46,7 @@ def test_a_grid_run_writes_every_artifact(tmp_path):
     (["--room", "blocked"], "--room (of the grid body) must be one of ['default', 'open', 'wall']"),
     (["--ticks", "50", "--video-ticks", "40:60"], "video_ticks 40:60 ends after the run (50 ticks"),
     (["--ticks", "50", "--video-ticks", "60:70"], "video_ticks 60:70 ends after the run"),
+    (["--layout", "wall", "--room", "open"], "as --room or as --layout, not both"),
 ])
 def test_bad_input_exits_2_with_one_line_and_no_folder(tmp_path, args, field):
     out = tmp_path / "run"

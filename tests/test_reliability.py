@@ -126,6 +126,35 @@ def test_a_run_that_cannot_write_its_lock_sweeps_dead_runs_and_leaves_no_lock(tm
     assert list(tmp_path.iterdir()) == []
 
 
+def test_a_sweep_never_creates_the_lock_it_looks_at(tmp_path):
+    """A live run removes its owner file just before renaming its folder in: a sweeper that
+    listed the folder earlier must not recreate the file, lock it and remove the folder."""
+    from embodied_pet.record.run_folder import _acquire_quietly, _Lock
+
+    gone = tmp_path / ".run.abc.tmp" / ".embodied-pet-owner"
+    gone.parent.mkdir()
+    assert not _acquire_quietly(_Lock(gone)) and list(gone.parent.iterdir()) == []
+
+
+def test_an_ffmpeg_that_fails_is_one_line_and_leaves_nothing(tmp_path):
+    exe = tmp_path / "ffmpeg"
+    exe.write_text("#!/bin/sh\nexit 3\n")
+    exe.chmod(0o755)
+    res = cli("run", "--body", "grid", "--ticks", "50", "--no-rerun", "--quiet", "--out",
+              str(tmp_path / "runs" / "run"), env={"IMAGEIO_FFMPEG_EXE": str(exe)})
+    assert res.returncode == EXIT_BAD_INPUT
+    assert "ffmpeg stopped encoding video.mp4 (exit status 3)" in one_line(res)
+    assert list((tmp_path / "runs").iterdir()) == []
+
+
+def test_rerun_switched_off_by_the_user_is_no_failure(tmp_path):
+    out = tmp_path / "run"
+    res = cli("run", "--body", "grid", "--ticks", "50", "--no-video", "--quiet", "--out", str(out),
+              env={"RERUN": "off"})
+    assert res.returncode == 0, res.stderr
+    assert (out / "episode.csv").exists() and not (out / "recording.rrd").exists()
+
+
 def _models(tmp_path: Path, edit) -> Path:
     folder = tmp_path / "models"
     folder.mkdir()

@@ -203,7 +203,7 @@ class PetTask:
 
     def close(self) -> None:
         """Free the episode's body and frame source (idempotent)."""
-        self._close_episode()
+        self._close_episode(closing=True)
         self.body = self.physics = None
 
     # -- what the episode is now --------------------------------------------------------------
@@ -258,10 +258,11 @@ class PetTask:
                 raise SimulationError(v.message)
         return None
 
-    def _close_episode(self) -> None:
-        if self.physics is not None:
-            # its GL contexts, ours or a caller's physics.render(): left to dm_control's exit
-            # hook, OSMesa's would be freed after the executor it needs has shut down
+    def _close_episode(self, closing: bool = False) -> None:
+        if self.physics is not None and (self._frames is not None or closing):
+            # its GL contexts, ours or (on close) a caller's physics.render(): left to
+            # dm_control's exit hook, OSMesa's would be freed after the executor it needs has
+            # shut down; a caller's reference to an earlier episode's physics stays usable
             self.physics.free()  # the body is not used again
         self._frames, self._frame = None, None
         self._trail.clear()

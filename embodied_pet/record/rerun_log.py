@@ -13,6 +13,7 @@ Timelines: ``tick`` (sequence) and ``sim_time`` (duration, s). Open with ``rerun
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import errno
 import hashlib
@@ -169,9 +170,10 @@ class RerunRecorder:
                 rec.send_columns(f"needs/thresholds/{name}", _index(ticks, times),
                                  rr.Scalars.columns(scalars=np.full(2, level)))
         self._rec = None
-        failure = _close(rec, FLUSH_SECONDS)
         assert self.path is not None
-        if failure is None and not _complete(self.path):
+        enabled = rr.is_enabled(rec)  # RERUN=off: rerun writes nothing, by the user's wish
+        failure = _close(rec, FLUSH_SECONDS, self.path)
+        if failure is None and enabled and not _complete(self.path):
             failure = "the file ends before its footer"  # rerun may lose a failed write silently
         if failure is not None:
             raise _write_error(self.path, failure)
@@ -182,6 +184,8 @@ class RerunRecorder:
             _close(self._rec, ABORT_FLUSH_SECONDS)
             self._rec = None
         if self.path is not None:
+            with contextlib.suppress(OSError):  # an abandoned stream keeps the file open:
+                os.truncate(self.path, 0)  # free its space now, not at the process's exit
             self.path.unlink(missing_ok=True)
 
     # -- internals --------------------------------------------------------------------------
@@ -320,22 +324,35 @@ class RerunRecorder:
         self._events.clear()
 
 
-def _close(rec: rr.RecordingStream, timeout: float) -> str | None:
+def _close(rec: rr.RecordingStream, timeout: float, path: Path | None = None) -> str | None:
     """Flushes and closes a recording stream; returns why rerun could not write it, or None.
 
-    When rerun's file writer fails (a full disk), whatever flushes the stream again waits for
+    A flush that times out while ``path`` still grows (a slow disk) is waited for again. When
+    rerun's file writer has failed (a full disk), whatever flushes the stream again waits for
     good (rerun 0.41): ``disconnect``, the stream's destructor and rerun's exit hook, which
-    also ignore signals. Such a stream is abandoned: kept alive, and rerun's exit hook removed
-    (every recording the project makes is closed here, none relies on it).
+    also ignore signals. Such a stream is abandoned: kept alive, and rerun's exit hook removed,
+    which leaves a user's own recordings in this process to be closed by the user.
     """
-    try:
-        rec.flush(timeout_sec=timeout)
-    except Exception as exc:  # noqa: BLE001 - rerun raises RuntimeError, its text says why
-        ctypes.pythonapi.Py_IncRef(ctypes.py_object(rec))
-        rr.unregister_shutdown()
-        return str(exc)
+    size = _size(path)
+    while True:
+        try:
+            rec.flush(timeout_sec=timeout)
+            break
+        except Exception as exc:  # noqa: BLE001 - rerun raises RuntimeError, its text says why
+            grown, size = _size(path) > size, _size(path)
+            if not grown:
+                ctypes.pythonapi.Py_IncRef(ctypes.py_object(rec))
+                rr.unregister_shutdown()
+                return str(exc)
     rec.disconnect()
     return None
+
+
+def _size(path: Path | None) -> int:
+    try:
+        return path.stat().st_size if path is not None else 0
+    except OSError:
+        return 0
 
 
 def _complete(path: Path) -> bool:

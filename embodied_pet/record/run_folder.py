@@ -51,7 +51,8 @@ def write_failure(path: Path, spare: int = 1 << 20) -> int | None:
         size = path.stat().st_size
     except OSError:
         return None
-    return errno.EFBIG if size >= _file_size_limit() - spare else None
+    limit = _file_size_limit()  # a write stops at the limit exactly, or one block short
+    return errno.EFBIG if size >= limit - min(1 << 16, limit / 2) else None
 
 
 def _file_size_limit() -> float:
@@ -71,8 +72,7 @@ def _os_error(exc: OSError, path: Path) -> ConfigError:
            errno.ENOTDIR: "a part of the path is a file, not a folder",
            errno.EEXIST: "a file is in the way", errno.EDQUOT: "the disk quota is exceeded",
            errno.ENAMETOOLONG: "the name is too long",
-           errno.EFBIG: "a file would pass the file size limit (ulimit -f)",
-           errno.EIO: "an input/output error"}.get(exc.errno or 0,
+           errno.EFBIG: "a file would pass the file size limit (ulimit -f)"}.get(exc.errno or 0,
                                                           exc.strerror or str(exc))
     return ConfigError(f"cannot write the run folder {str(path)!r}: {why}"
                        f"{f' ({exc.filename})' if exc.filename else ''}; free space, fix the "
@@ -91,7 +91,12 @@ class _Lock:
         (a sweeper that only removes a dead run's lock writes nothing, so it works on a full
         disk too)."""
         while True:
-            f = open(self.path, "a+")  # noqa: SIM115 - held for the whole run
+            try:  # a sweeper never creates the file: it may be a live run's, just removed
+                f = open(self.path, "a+" if claim else "r+")  # noqa: SIM115 - held for the run
+            except FileNotFoundError:
+                if claim:
+                    raise
+                return False
             try:
                 fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except BlockingIOError:

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import os
 import queue
+import signal
 import subprocess
 import threading
 import uuid
@@ -186,6 +187,7 @@ class VideoWriter:
     # -- the encoder thread -------------------------------------------------------------------
     def _encode(self, started: threading.Event) -> None:
         gen = self._gen
+        ffmpeg_failed = False  # the error came from ffmpeg (not from a frame's ``finish``)
         try:
             # Encoding yields to rendering: ffmpeg, started from this thread, inherits its
             # scheduling, so on a busy machine it takes the cycles the renderer leaves idle.
@@ -193,7 +195,7 @@ class VideoWriter:
             gen.send(None)  # starts ffmpeg
             self._ffmpeg = _ffmpeg_process(gen)
         except BaseException as err:  # noqa: BLE001 - re-raised in the caller
-            self._error = self._explain(err)
+            self._error = self._explain(err, None)
             return
         finally:
             started.set()
@@ -207,9 +209,13 @@ class VideoWriter:
             try:
                 if finish is not None:
                     finish(frame)
+            except BaseException as err:  # noqa: BLE001 - re-raised in the caller
+                self._error = err
+                continue
+            try:
                 gen.send(frame)
             except BaseException as err:  # noqa: BLE001 - re-raised in the caller
-                self._error = self._explain(err)
+                self._error, ffmpeg_failed = err, True
         try:
             if self._aborting or self._error is not None:
                 gen.throw(_Abort())
@@ -218,24 +224,43 @@ class VideoWriter:
         except _Abort:
             pass
         except BaseException as err:  # noqa: BLE001
-            self._error = self._error or self._explain(err)
+            if self._error is None:
+                self._error, ffmpeg_failed = err, True
         self._reap()
+        code = self._ffmpeg.returncode if self._ffmpeg is not None else None
+        if self._aborting:
+            return
+        if self._error is None and code:  # ffmpeg failed finishing the file (its trailer)
+            self._error, ffmpeg_failed = OSError(f"ffmpeg exited with code {code}"), True
+        if ffmpeg_failed:
+            assert self._error is not None
+            self._error = self._explain(self._error, code)
 
-    def _explain(self, err: BaseException) -> BaseException:
-        """The error to raise for an encoder failure. ffmpeg runs quiet (its lines would break
-        the one-line error), so a cause the file system shows, a full disk or the file size
-        limit, is named instead of the broken pipe to ffmpeg; imageio-ffmpeg's many-line
-        message becomes one line."""
-        if not isinstance(err, Exception):
-            return err
-        code = write_failure(self.tmp)
-        if code is not None:
-            return OSError(code, os.strerror(code), self.path.name)
-        text = str(err)
-        if "FFMPEG COMMAND" in text:
-            return RuntimeError(f"ffmpeg stopped encoding {self.path.name}: "
-                                f"{text.strip().splitlines()[0]}")
-        return err
+    def _explain(self, err: BaseException, code: int | None) -> BaseException:
+        """The error to raise for ffmpeg's failure ``err`` (``code``: its exit status).
+
+        ffmpeg runs quiet (its lines would break the one-line error): a cause the file system
+        shows, a full disk or the file size limit, is named instead of the broken pipe to
+        ffmpeg; any other failure of ffmpeg becomes one line with its exit status."""
+        if not isinstance(err, OSError):
+            return err  # not ffmpeg's I/O: e.g. imageio-ffmpeg finding no ffmpeg
+        failure = write_failure(self.tmp)
+        if failure is not None:
+            new = OSError(failure, os.strerror(failure), self.path.name)
+        else:
+            if code is not None and code < 0:
+                how = f"killed by {signal.Signals(-code).name}"
+            elif code is not None:
+                how = f"exit status {code}"
+            else:
+                how = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
+            import imageio_ffmpeg
+
+            new = OSError(f"ffmpeg stopped encoding {self.path.name} ({how}); check that "
+                          f"{imageio_ffmpeg.get_ffmpeg_exe()} runs and lists libx264 in its "
+                          "-encoders, and that the machine has memory to spare")
+        new.__cause__ = err
+        return new
 
     def _reap(self) -> None:
         """Waits for a killed ffmpeg to exit, so that no zombie is left behind."""
@@ -309,10 +334,13 @@ class VideoWriter:
         self.tmp.unlink(missing_ok=True)
 
     def _raise_error(self) -> None:
+        if not self._closed:
+            self._closed = True
+            self._queue.put(_STOP)
+        self._thread.join()  # the encoder thread explains the error when it ends
+        self._remove_tmp()
         err = self._error
         assert err is not None
-        if not self._closed:
-            self.abort()
         raise err
 
     def __enter__(self) -> Self:

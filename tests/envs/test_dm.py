@@ -137,3 +137,14 @@ def test_closing_frees_a_callers_render_context_so_the_exit_is_quiet_under_osmes
                          env={**{k: v for k, v in os.environ.items() if k != "PYOPENGL_PLATFORM"},
                               "MUJOCO_GL": "osmesa"}, timeout=120, check=False)
     assert res.returncode == 0 and "Traceback" not in res.stderr, res.stderr
+
+
+def test_an_earlier_episodes_physics_stays_usable_after_a_reset() -> None:
+    env = suite.load(body="mujoco", room="small", seed=3)
+    env.reset()
+    env.step(1)
+    earlier = env.physics
+    time = float(earlier.data.time)
+    env.reset()
+    assert env.physics is not earlier and float(earlier.data.time) == time > 0
+    env.close()

@@ -276,3 +276,42 @@ def test_the_latest_frame_is_offered_to_other_recorders(tmp_path: Path) -> None:
 
     runner.run(grid_config(7), tmp_path / "run", recorders=[rec, Peek()])
     assert len(set(seen)) == 3 and rec.frames == 3  # frames after ticks 1, 4 and 7
+
+
+def _fake_ffmpeg(folder: Path, script: str) -> Path:
+    exe = folder / "ffmpeg"
+    exe.write_text(f"#!/bin/sh\n{script}\n")
+    exe.chmod(0o755)
+    return exe
+
+
+@pytest.mark.parametrize("script,says", [
+    ("exit 3", "(exit status 3)"),  # fails at once: the frames meet a broken pipe
+    ("cat > /dev/null; exit 5", "(exit status 5)"),  # takes every frame, fails on the trailer
+    ("kill -KILL $$", "(killed by SIGKILL)"),  # as the out-of-memory killer would
+])
+def test_an_ffmpeg_that_fails_raises_one_line_naming_how_and_leaves_no_file(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, script: str, says: str) -> None:
+    monkeypatch.setenv("IMAGEIO_FFMPEG_EXE", str(_fake_ffmpeg(tmp_path, script)))
+    out = tmp_path / "out"
+    out.mkdir()
+    writer = VideoWriter(out / "v.mp4", SIZE, 30)
+    with pytest.raises(OSError) as err:
+        for frame in frames(40):
+            writer.write(frame)
+        writer.close()
+    text = str(err.value)
+    assert text.startswith("ffmpeg stopped encoding v.mp4 " + says) and "\n" not in text, text
+    assert list(out.iterdir()) == []
+
+
+def test_an_overlay_that_raises_is_raised_as_it_is(tmp_path: Path) -> None:
+    def broken(frame: np.ndarray) -> None:
+        raise ZeroDivisionError("overlay bug")
+
+    writer = VideoWriter(tmp_path / "v.mp4", SIZE, 30)
+    with pytest.raises(ZeroDivisionError, match="overlay bug"):
+        for frame in frames(20):
+            writer.write(frame, broken)
+        writer.close()
+    assert list(tmp_path.iterdir()) == []
