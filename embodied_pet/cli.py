@@ -162,14 +162,12 @@ def _add_validate_options(p: argparse.ArgumentParser) -> None:
 
 def _set_room(cfg: dict[str, Any], room: str) -> None:
     """The run's body's room: a MuJoCo room variant or a grid layout (``default``: its own)."""
-    from embodied_pet.validate.jobs import DEFAULT_ROOM, resolve_room, rooms_of
+    from embodied_pet.validate.jobs import resolve_room, room_choices
 
     body = cfg["body"]
     if body not in ("grid", "mujoco"):
         return  # validation names the bad body
-    rooms = rooms_of(body)
-    check_one_of(f"--room (of the {body} body)", room,
-                 rooms if DEFAULT_ROOM in rooms else (DEFAULT_ROOM, *rooms))
+    check_one_of(f"--room (of the {body} body)", room, room_choices(body))
     if body == "grid":
         cfg["grid"]["layout"] = resolve_room(body, room)
     else:

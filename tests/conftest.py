@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any, ClassVar
 
 import pytest
@@ -97,6 +98,25 @@ def body() -> ScriptedBody:
 @pytest.fixture(name="drive")
 def drive_fixture():
     return drive
+
+
+def session_processes(sid: int, zombies: bool = True) -> list[int]:
+    """The pids of session ``sid``'s processes (a child started with ``start_new_session``),
+    zombies (exited, never waited for) included unless ``zombies`` is False."""
+    found = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[3]) == sid and (zombies or fields[0] != "Z"):
+            found.append(int(stat.parent.name))
+    return found
+
+
+@pytest.fixture(name="session_processes")
+def session_processes_fixture() -> Callable[..., list[int]]:
+    return session_processes
 
 
 @pytest.fixture(scope="session")

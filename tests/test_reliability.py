@@ -232,19 +232,6 @@ def test_without_keep_failed_a_failed_run_leaves_nothing(tmp_path):
 
 # -- signals, locks, debris ---------------------------------------------------------------------
 
-def _session_alive(sid: int) -> list[int]:
-    """The processes of session ``sid``, zombies (exited, never waited for) included."""
-    alive = []
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        if int(fields[3]) == sid:
-            alive.append(int(stat.parent.name))
-    return alive
-
-
 def _start_mujoco_run(out: Path) -> subprocess.Popen:
     """A MuJoCo run with video (ffmpeg) and rerun, in its own session; returns once it writes
     its video into its temporary folder."""
@@ -259,14 +246,15 @@ def _start_mujoco_run(out: Path) -> subprocess.Popen:
 
 
 @pytest.mark.parametrize("sig,code", [(signal.SIGTERM, 143), (signal.SIGHUP, 129)])
-def test_sigterm_and_sighup_stop_the_run_ffmpeg_included_and_leave_nothing(tmp_path, sig, code):
+def test_sigterm_and_sighup_stop_the_run_ffmpeg_included_and_leave_nothing(tmp_path, sig, code,
+                                                                           session_processes):
     proc = _start_mujoco_run(tmp_path / "run")
     time.sleep(1.0)
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == code, err
     assert f"interrupted ({signal.Signals(sig).name}); nothing was written" in err
-    assert _session_alive(proc.pid) == []  # ffmpeg is gone too, and was waited for
+    assert session_processes(proc.pid) == []  # ffmpeg is gone too, and was waited for
     assert list(tmp_path.iterdir()) == []
 
 

@@ -38,7 +38,7 @@ from embodied_pet.envs.interface import PRIMITIVES_OF, Field, check_action, enco
 from embodied_pet.errors import ConfigError, SimulationError, check_one_of
 from embodied_pet.record.frames import QUALITIES
 from embodied_pet.skills.pet import PRIMITIVES
-from embodied_pet.validate.jobs import DEFAULT_ROOM, job_config, resolve_room, rooms_of
+from embodied_pet.validate.jobs import job_config, resolve_room, room_choices
 
 TASKS = ("forage",)
 """The tasks: ``forage``, the paper's pet keeping its needs low (eat at the docks, play)."""
@@ -82,9 +82,7 @@ def task_config(config: Mapping[str, Any] | str | Path | None = None, *, body: s
     if room is None:
         name = cfg["grid"]["layout"] if body == "grid" else cfg["mujoco"]["room"]
     else:
-        rooms = rooms_of(body)
-        check_one_of(f"room (of the {body} body)", room,
-                     rooms if DEFAULT_ROOM in rooms else (DEFAULT_ROOM, *rooms))
+        check_one_of(f"room (of the {body} body)", room, room_choices(body))
         name = resolve_room(body, room)
         assert name is not None
     cfg = job_config(cfg, body, name, cfg["seed"] if seed is None else seed,

@@ -339,7 +339,8 @@ def _close(rec: rr.RecordingStream, timeout: float, path: Path | None = None) ->
             rec.flush(timeout_sec=timeout)
             break
         except Exception as exc:  # noqa: BLE001 - rerun raises RuntimeError, its text says why
-            grown, size = _size(path) > size, _size(path)
+            now = _size(path)
+            grown, size = now > size, now
             if not grown:
                 ctypes.pythonapi.Py_IncRef(ctypes.py_object(rec))
                 rr.unregister_shutdown()

@@ -54,6 +54,12 @@ def rooms_of(body: str) -> tuple[str, ...]:
     return tuple(ROOM_VARIANTS)
 
 
+def room_choices(body: str) -> tuple[str, ...]:
+    """The names a body's room may be given by: ``default`` and its rooms, each once."""
+    rooms = rooms_of(body)
+    return rooms if DEFAULT_ROOM in rooms else (DEFAULT_ROOM, *rooms)
+
+
 def resolve_room(body: str, room: str) -> str | None:
     """The body's name for ``room`` (``default``: its default room), or None if it has none."""
     if room == DEFAULT_ROOM:

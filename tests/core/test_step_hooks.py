@@ -286,8 +286,10 @@ def test_a_child_with_a_goal_of_its_own_runs_towards_that_goal(body, drive):
     assert next(e for e in trace.of_kind("step_done") if e["step"] == "C")["iterations"] == 1
 
 
-def test_matches_uses_the_latest_outcome_of_its_source(body, drive):
-    seen = iter([Vector(0, 1), Vector(-1, 0)])
+def _head_for_targets(body, drive, targets: list[Vector], ticks: int) -> Trace:
+    """A parent heads for s_vec through a movement child M; each move turns s_dir to the
+    target and the target moves on to the next of ``targets`` (it starts at (1, 0))."""
+    seen = iter(targets)
     body.values["s_vec"] = Vector(1, 0)
 
     def move(b, moved):
@@ -301,27 +303,19 @@ def test_matches_uses_the_latest_outcome_of_its_source(body, drive):
                   anticipations=(Condition("s_vec", ANYTHING), Condition("s_dir", Matches("s_vec"))),
                   children=(child,))
     trace = Trace()
-    drive(Executor(body, trace).run(parent), body, max_ticks=3)
+    drive(Executor(body, trace).run(parent), body, max_ticks=ticks)
+    return trace
+
+
+def test_matches_uses_the_latest_outcome_of_its_source(body, drive):
+    trace = _head_for_targets(body, drive, [Vector(0, 1), Vector(-1, 0)], ticks=3)
     goals = [e["goal"] for e in trace.of_kind("step_entered") if e["step"] == "M"]
     assert goals == ["s_dir is (1, 0)", "s_dir is (0, 1)", "s_dir is (-1, 0)"]
 
 
 def test_an_assignment_within_the_tolerance_of_the_previous_one_is_no_adaptation(body, drive):
-    seen = iter([Vector(1, 0.1), Vector(1, 0.2)])  # 6 and 11 degrees off (1, 0)
-    body.values["s_vec"] = Vector(1, 0)
-
-    def move(b, moved):
-        if moved:
-            b.values["s_dir"] = b.values["s_vec"]
-            b.values["s_vec"] = next(seen, b.values["s_vec"])
-
-    body.on_tick = move
-    child = Step("M", goal=Condition("s_dir", ASSIGNED), anticipations=(Condition("m_a", OK),))
-    parent = Step("P", goal=Condition("need", 0.0),
-                  anticipations=(Condition("s_vec", ANYTHING), Condition("s_dir", Matches("s_vec"))),
-                  children=(child,))
-    trace = Trace()
-    drive(Executor(body, trace).run(parent), body, max_ticks=4)
+    # 6 and 11 degrees off (1, 0)
+    trace = _head_for_targets(body, drive, [Vector(1, 0.1), Vector(1, 0.2)], ticks=4)
     assert not [e for e in trace.of_kind("adaptation") if e["action"] == "assign_goal"]
 
 

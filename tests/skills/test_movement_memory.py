@@ -326,14 +326,19 @@ def test_only_clean_runs_on_the_probe_heading_count_towards_ending_the_detour():
     assert run(s3, memory, south)[0] == south
 
 
+def _run_until_heading_south(s3: MovementStep, memory: dict, target: Vector) -> Vector:
+    """Runs S3 towards ``target`` until it assigns a goal heading south (the probe); returns it."""
+    while True:
+        goal, _ = run(s3, memory, target)
+        if goal.y < 0:
+            return goal
+
+
 def test_a_probe_blocked_on_its_side_component_resumes_the_detour_on_the_same_side():
     s3, memory = MovementStep(detour_moves=1), {}
     south = Vector(0.05, -1)
     run(s3, memory, south, blocked="p6")
-    while True:
-        goal, _ = run(s3, memory, south)
-        if goal.y < 0:
-            break
+    goal = _run_until_heading_south(s3, memory, south)
     detail = s3.adapt(Condition("p8", goal), Condition("p3", Result(1)), memory)
     assert detail == "p6 still blocked: keep going round by p3 for 2 moves"
     assert memory["detour"]["side"] == "p3"
@@ -375,10 +380,7 @@ def test_a_blocked_probe_on_the_other_side_starts_its_legs_again_from_detour_mov
     run(s3, memory, south, blocked="p6")
     run(s3, memory, south, blocked="p6")  # the leg grows to 2
     run(s3, memory, south, blocked="p3")  # east blocked: west, growth starts afresh
-    while True:
-        goal, _ = run(s3, memory, south)
-        if goal.y < 0:
-            break
+    goal = _run_until_heading_south(s3, memory, south)
     detail = s3.adapt(Condition("p8", goal), Condition("p6", Result(1)), memory)
     assert detail == "p6 still blocked: keep going round by p4 for 2 moves"
 

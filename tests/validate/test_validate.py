@@ -172,27 +172,14 @@ def test_the_example_library_validates_on_both_bodies(tmp_path):
     assert {s["step"] for s in report.steps} >= {"S0", "S3", "S4", "S5"}
 
 
-def _session_alive(sid: int) -> list[int]:
-    """Pids of live processes in session ``sid`` (zombies excluded)."""
-    alive = []
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-        except OSError:
-            continue
-        if fields[0] != "Z" and int(fields[3]) == sid:
-            alive.append(int(stat.parent.name))
-    return alive
-
-
-def test_ctrl_c_stops_the_workers_and_leaves_no_folder(tmp_path):
+def test_ctrl_c_stops_the_workers_and_leaves_no_folder(tmp_path, session_processes):
     out = tmp_path / "v"
     proc = subprocess.Popen([sys.executable, "-m", "embodied_pet.cli", "validate", "--bodies",
                              "mujoco", "--seeds", "0-3", "--ticks", "5000", "--workers", "2",
                              "--out", str(out), "--quiet"], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, start_new_session=True)
     deadline = time.monotonic() + 60
-    while len(_session_alive(proc.pid)) < 3 and time.monotonic() < deadline:
+    while len(session_processes(proc.pid, zombies=False)) < 3 and time.monotonic() < deadline:
         time.sleep(0.2)  # the command and its two workers
     time.sleep(1.0)
     os.kill(proc.pid, signal.SIGINT)
@@ -200,7 +187,7 @@ def test_ctrl_c_stops_the_workers_and_leaves_no_folder(tmp_path):
     assert proc.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err
     time.sleep(0.5)
-    assert _session_alive(proc.pid) == []
+    assert session_processes(proc.pid, zombies=False) == []
     assert not out.exists() and not list(tmp_path.iterdir())
 
 
