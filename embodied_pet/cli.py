@@ -16,6 +16,8 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from embodied_pet import config as config_mod
+from embodied_pet.bodies import registry
+from embodied_pet.bodies.kind import BodyKind
 from embodied_pet.core.library import LibraryError
 from embodied_pet.errors import (
     EXIT_BAD_INPUT,
@@ -45,26 +47,44 @@ LIBRARY_HELP = ("step library, 'module:attr' or 'path/to/file.py:attr' (default:
                 "embodied_pet.skills.pet:LIBRARY)")
 
 
-def _add_run_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--body", help="mujoco (default) or grid")
+def _bodies_help() -> str:
+    """The registered bodies and how to name another, for ``--body`` and ``--bodies``."""
+    return ", ".join(registry.names()) + " or a plug-in body, 'module:attr' or 'path/to/file.py:attr'"
+
+
+def _rooms_help() -> str:
+    """Each registered body's rooms, for ``--room`` and ``--rooms``."""
+    return "; ".join(f"{k.name}: {', '.join(k.rooms)}" for k in registry.kinds())
+
+
+def _add_common(p: argparse.ArgumentParser, ticks: int | None, ticks_help: str) -> None:
+    """The options every command that runs episodes shares."""
     p.add_argument("--library", help=LIBRARY_HELP)
-    p.add_argument("--ticks", type=int, help="number of agent ticks (default 2000)")
-    p.add_argument("--seed", type=int, help="random seed (default 0)")
-    p.add_argument("--out", type=Path, help="run folder (default runs/<body>-seed<seed>-<time>)")
-    p.add_argument("--config", type=Path, help="JSON file with configuration fields to override")
-    p.add_argument("--layout", help="grid layout: open (default) or wall")
-    p.add_argument("--room", help="the body's room: MuJoCo default, blocked, three_docks, small; "
-                                  "grid open (default) or wall, as --layout")
-    p.add_argument("--play-off", type=float, default=None,
-                   help="also switch play off when play falls to this level (default: only when "
-                        "hunger preempts; 0.0 can deadlock, see the README)")
-    v = p.add_argument_group("video and recording")
-    v.add_argument("--no-video", action="store_true", help="do not render video.mp4")
-    v.add_argument("--no-rerun", action="store_true", help="do not write recording.rrd")
+    p.add_argument("--config", type=Path, help="JSON file with configuration fields to override "
+                                               "(a run's config.json runs it again)")
+    p.add_argument("--ticks", type=int, default=ticks, help=f"number of agent ticks ({ticks_help})")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress bar (there is none when stderr is not a terminal)")
+    _add_debug(p)
+
+
+def _add_room(p: argparse.ArgumentParser, many: bool) -> None:
+    """``--room`` (one body: its room; two: each body that has it) and ``--layout``."""
+    p.add_argument("--room", help=("the room, for each body that has it" if many else
+                                   "the body's room") + f" ({_rooms_help()}; 'default' is "
+                                   "each body's first)")
+    p.add_argument("--layout", help=f"the {registry.LAYOUT_BODY} body's room, as --room")
+
+
+def _add_video(p: argparse.ArgumentParser) -> None:
+    """How a video is drawn: run and compare."""
+    v = p.add_argument_group("video")
     v.add_argument("--gl", help="off-screen GL backend: egl or osmesa (default: MUJOCO_GL, "
                                 "else EGL, then OSMesa)")
-    v.add_argument("--camera", help="video camera: overview (default), chase or follow")
-    v.add_argument("--size", help="video size WIDTHxHEIGHT, multiples of 16 (default 640x480)")
+    v.add_argument("--camera", help="video camera, one of the body's (the MuJoCo pet: overview "
+                                    "(default), chase or follow; the grid has none)")
+    v.add_argument("--size", help="video size WIDTHxHEIGHT (compare: of each panel), multiples "
+                                  "of 16 (default 640x480)")
     v.add_argument("--fps", type=float, help="video frame rate (default 30)")
     v.add_argument("--video-every", type=int,
                    help="without a speed, a video frame every K ticks (default 1)")
@@ -74,19 +94,34 @@ def _add_run_options(p: argparse.ArgumentParser) -> None:
     v.add_argument("--video-ticks", help="record only the ticks A <= t < B, e.g. 40:60")
     v.add_argument("--quality", help="render quality: fast (default: no MSAA, no shadows), "
                                      "balanced (shadows) or high (4x MSAA and shadows)")
-    v.add_argument("--rerun-images", action="store_true",
+
+
+def _add_run_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--body", help=f"the body: {_bodies_help()} (default {registry.DEFAULT_BODY})")
+    _add_common(p, None, "default 2000")
+    p.add_argument("--seed", type=int, help="random seed (default 0)")
+    p.add_argument("--out", type=Path, help="run folder (default runs/<body>-seed<seed>-<time>)")
+    _add_room(p, many=False)
+    p.add_argument("--play-off", type=float, default=None,
+                   help="also switch play off when play falls to this level (default: only when "
+                        "hunger preempts; 0.0 can deadlock, see the README)")
+    _add_video(p)
+    r = p.add_argument_group("recording")
+    r.add_argument("--no-video", action="store_true", help="do not render video.mp4")
+    r.add_argument("--no-rerun", action="store_true", help="do not write recording.rrd")
+    r.add_argument("--rerun-images", action="store_true",
                    help="also log the camera image to the recording")
     p.add_argument("--trace", choices=config_mod.TRACE_MODES,
                    help="what trace.jsonl records: full (default), summary (no anticipation "
                         "and step_entered events) or off")
+    faults = {k.name: k.faults for k in registry.kinds() if k.faults}
     p.add_argument("--fault", action="append", metavar="NAME@TICK",
-                   help="inject a fault into the MuJoCo pet at a tick (repeatable): push, flip, "
-                        "nan, dock_off, ball_stuck, odor_noise, wheel_slip (see the README)")
+                   help="inject a fault at a tick (repeatable), into a body that has faults: "
+                        + "; ".join(f"{b}: {', '.join(f)}" for b, f in faults.items())
+                        + " (see the README)")
     p.add_argument("--keep-failed", action="store_true",
                    help="keep a failed run's partial folder as <out>.failed/ with the trace so "
                         "far and failure.json")
-    p.add_argument("--quiet", action="store_true", help="no progress bar (there is none when stderr is not a terminal)")
-    _add_debug(p)
 
 
 def _add_debug(p: argparse.ArgumentParser) -> None:
@@ -102,7 +137,7 @@ def parser() -> argparse.ArgumentParser:
     explain.add_argument("--library", help=LIBRARY_HELP)
     _add_debug(explain)
     _add_compare_options(sub.add_parser(
-        "compare", help="run one step library on both bodies and write a side-by-side video"))
+        "compare", help="run one step library on two bodies and write a side-by-side video"))
     _add_validate_options(sub.add_parser(
         "validate", help="run a step library on many bodies, rooms and seeds; write metrics, "
                          "parity and a report; exit 1 if a criterion fails"))
@@ -110,37 +145,28 @@ def parser() -> argparse.ArgumentParser:
 
 
 def _add_compare_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--bodies", default=",".join(registry.DEFAULT_BODIES),
+                   help=f"the two bodies, left and right, comma-separated: {_bodies_help()} "
+                        f"(default {','.join(registry.DEFAULT_BODIES)})")
+    _add_common(p, 600, "default 600")
     p.add_argument("--seed", type=int, help="random seed (default 0)")
-    p.add_argument("--ticks", type=int, default=600, help="ticks (default 600)")
     p.add_argument("--out", type=Path, required=True, help="the folder to write")
-    p.add_argument("--library", help=LIBRARY_HELP)
-    p.add_argument("--config", type=Path, help="JSON file with configuration fields")
-    p.add_argument("--layout", help="grid layout: open (default) or wall")
-    p.add_argument("--room", help="MuJoCo room variant (default, blocked, three_docks, small)")
-    p.add_argument("--gl", help="off-screen GL backend: egl or osmesa")
-    p.add_argument("--camera", help="MuJoCo camera: overview (default), chase or follow")
-    p.add_argument("--size", help="size of each panel, WIDTHxHEIGHT (default 640x480)")
-    p.add_argument("--fps", type=float, help="video frame rate (default 30)")
-    p.add_argument("--video-every", type=int, help="without a speed, a frame every K ticks")
-    p.add_argument("--speed", type=float, help="simulated seconds per video second "
-                                                "(default 10)")
-    p.add_argument("--video-ticks", help="record only the ticks A <= t < B, e.g. 40:60")
-    p.add_argument("--quality", help="MuJoCo render quality: fast (default), balanced, high")
-    p.add_argument("--quiet", action="store_true", help="no progress bar (there is none when stderr is not a terminal)")
-    _add_debug(p)
+    _add_room(p, many=True)
+    _add_video(p)
     p.set_defaults(body=None, play_off=None, trace=None, no_video=False, no_rerun=True,
                    rerun_images=False, fault=None)
 
 
 def _add_validate_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--library", help=LIBRARY_HELP)
-    p.add_argument("--bodies", default="grid,mujoco", help="comma-separated (default grid,mujoco)")
+    p.add_argument("--bodies", default=",".join(registry.DEFAULT_BODIES),
+                   help=f"comma-separated: {_bodies_help()} (default "
+                        f"{','.join(registry.DEFAULT_BODIES)})")
+    _add_common(p, 2000, "per episode, default 2000")
     p.add_argument("--rooms", default="default",
-                   help="comma-separated room names, each for the bodies that have it: MuJoCo "
-                        "default, blocked, three_docks, small; grid open, wall; 'default' is "
-                        "every body's default room (default: default)")
+                   help=f"comma-separated room names, each for the bodies that have it "
+                        f"({_rooms_help()}); 'default' is every body's default room (default: "
+                        "default)")
     p.add_argument("--seeds", default="0-7", help="seeds, e.g. 0-7 or 0,3,5 (default 0-7)")
-    p.add_argument("--ticks", type=int, default=2000, help="ticks per episode (default 2000)")
     p.add_argument("--workers", type=int, help="episodes in parallel (default: the cores)")
     p.add_argument("--backend", default="process",
                    help="process (default: a local process pool) or ray (pip install -e "
@@ -150,59 +176,72 @@ def _add_validate_options(p: argparse.ArgumentParser) -> None:
                                                  "body and room (see the README)")
     p.add_argument("--videos", default="none",
                    help="worst: also render the worst episode of each body (default none)")
-    p.add_argument("--config", type=Path, help="JSON file with configuration fields for every "
-                                               "episode")
     p.add_argument("--parity-margin", type=float, default=0.1,
                    help="flag a step where a body's success rate is this far below the best "
                         "body's (default 0.1)")
     p.add_argument("--out", type=Path, required=True, help="the folder to write")
-    p.add_argument("--quiet", action="store_true", help="no progress bar (there is none when stderr is not a terminal)")
-    _add_debug(p)
 
 
-def _set_room(cfg: dict[str, Any], room: str) -> None:
-    """The run's body's room: a MuJoCo room variant or a grid layout (``default``: its own)."""
-    from embodied_pet.validate.jobs import resolve_room, room_choices
+def _names(text: str) -> list[str]:
+    return [b.strip() for b in text.split(",") if b.strip()]
 
-    body = cfg["body"]
-    if body not in ("grid", "mujoco"):
-        return  # validation names the bad body
-    check_one_of(f"--room (of the {body} body)", room, room_choices(body))
-    if body == "grid":
-        cfg["grid"]["layout"] = resolve_room(body, room)
-    else:
-        cfg["mujoco"]["room"] = resolve_room(body, room)
+
+def _set_room(cfg: dict[str, Any], kind: BodyKind, room: str) -> None:
+    """The body's room: one of its rooms, or ``default``."""
+    check_one_of(f"--room (of the {kind.name} body)", room, kind.room_choices())
+    cfg[kind.name][kind.room_field] = kind.resolve_room(room)
+
+
+def _set_rooms(cfg: dict[str, Any], kinds: list[BodyKind], args: argparse.Namespace) -> None:
+    """``--room`` for the run's body (compare: for each body that has it), then ``--layout``."""
+    if args.room is not None:
+        having = [k for k in kinds if k.resolve_room(args.room) is not None]
+        for kind in (having if len(kinds) > 1 else []) or kinds[-1:]:
+            _set_room(cfg, kind, args.room)  # a room no body has: the last one's error
+    if args.layout is not None:
+        if args.room is not None and [k.name for k in kinds] == [registry.LAYOUT_BODY]:
+            raise ConfigError(f"give the {registry.LAYOUT_BODY}'s room as --room or as --layout, "
+                              "not both")
+        layout = registry.builtin(registry.LAYOUT_BODY)
+        cfg[layout.name][layout.room_field] = args.layout
+
+
+def _set_faults(cfg: dict[str, Any], kind: BodyKind, faults: list[str]) -> None:
+    if not kind.faults:
+        having = [k.name for k in registry.kinds() if k.faults]
+        raise ConfigError(f"--fault applies to a body with faults ({', '.join(having)}); the "
+                          f"{kind.name} body has none")
+    pairs = []
+    for text in faults:
+        name, _, tick = str(text).partition("@")
+        if name not in kind.faults or not (tick.isascii() and tick.isdigit()):
+            raise ConfigError(f"--fault must be NAME@TICK with NAME one of {list(kind.faults)} "
+                              f"and TICK an integer >= 0, e.g. {kind.faults[0]}@100; got {text!r}")
+        pairs.append([name, int(tick)])
+    cfg[kind.name]["faults"] = pairs
 
 
 def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
-    """Defaults, then the config file, then the command-line options; validated."""
-    cfg = config_mod.resolve(args.config, args.library)
-    for key in ("body", "ticks", "seed"):
+    """Defaults, then the config file, then the command-line options; validated (compare: the
+    configuration both bodies share, each body's section added)."""
+    cfg = config_mod.resolve(args.config, args.library, args.body)
+    for key in ("ticks", "seed"):
         value = getattr(args, key)
         if value is not None:
             cfg[key] = value
-    if args.layout is not None:
-        cfg["grid"]["layout"] = args.layout
-    if args.room is not None:
-        if args.command == "compare":  # both bodies: --room is the MuJoCo pet's, --layout the grid's
-            cfg["mujoco"]["room"] = args.room
-        elif args.layout is not None and cfg["body"] == "grid":
-            raise ConfigError("give the grid's room as --room or as --layout, not both")
-        else:
-            _set_room(cfg, args.room)
+    if args.command == "compare":
+        kinds = registry.get_all([registry.canonical(b) for b in _names(args.bodies)])
+        for kind in kinds:
+            cfg.setdefault(kind.name, kind.defaults())
+    else:
+        kinds = [config_mod.body_kind(cfg)]
+    _set_rooms(cfg, kinds, args)
     if args.play_off is not None:
         cfg["arbiter"]["play_off"] = args.play_off
     if args.trace is not None:
         cfg["trace"] = args.trace
-    if getattr(args, "fault", None):
-        from embodied_pet.bodies.mujoco.faults import parse
-
-        if cfg["body"] != "mujoco":
-            raise ConfigError(f"--fault applies to the MuJoCo pet; the body is {cfg['body']!r}")
-        try:
-            cfg["mujoco"]["faults"] = [list(parse(f)) for f in args.fault]
-        except ValueError as exc:
-            raise ConfigError(str(exc)) from None
+    if args.fault:
+        _set_faults(cfg, kinds[0], args.fault)
     rec = cfg["record"]
     if args.no_video:
         rec["video"] = False
@@ -221,6 +260,8 @@ def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
         rec["size"] = _size(args.size)
     if args.video_ticks is not None:
         rec["video_ticks"] = _stretch(args.video_ticks)
+    if args.command == "compare":
+        return cfg  # validated for each body (pair.body_configs)
     return config_mod.validate(cfg)
 
 
@@ -241,11 +282,12 @@ def _size(text: str) -> list[int]:
     return [w, h]
 
 
-def _select_gl(cfg: dict[str, Any]) -> None:
+def _select_gl(cfg: dict[str, Any], kinds: list[BodyKind]) -> None:
     """Pick the off-screen GL backend before anything imports mujoco (probed when rendering)."""
     rec = cfg["record"]
-    renders = cfg["body"] == "mujoco" and (rec["video"] or rec["rerun_images"])
-    if cfg["body"] == "mujoco" or rec["gl"] is not None:
+    gl_bodies = any(k.gl for k in kinds)
+    renders = gl_bodies and (rec["video"] or rec["rerun_images"])
+    if gl_bodies or rec["gl"] is not None:
         from embodied_pet import gl
 
         info = gl.select(rec["gl"], probe=renders)
@@ -292,30 +334,33 @@ def _explain(args: argparse.Namespace) -> int:
 
 
 def _compare(args: argparse.Namespace) -> int:
-    from embodied_pet.record.compare import compare
+    from embodied_pet.runner.pair import body_configs, compare
 
     cfg = resolve_config(args)
-    cfg["body"] = "mujoco"
-    _select_gl(cfg)
+    bodies = [registry.canonical(b) for b in _names(args.bodies)]
+    configs = body_configs(cfg, bodies)  # validated, before anything runs
+    kinds = [config_mod.body_kind(c) for c in configs]
+    _select_gl(cfg, kinds)
     w, h = cfg["record"]["size"]
     if 2 * w > config_mod.MAX_SIZE[0]:
         raise ConfigError(f"--size {w}x{h} makes a compare video {2 * w} pixels wide; each "
                           f"panel may be at most {config_mod.MAX_SIZE[0] // 2} wide (e.g. 640x480)")
-    bar = _Progress(args.quiet, "tick", "grid + mujoco", cfg["ticks"])
+    names = [k.name for k in kinds]
+    bar = _Progress(args.quiet, "tick", " + ".join(names), cfg["ticks"])
     try:
-        out = compare(cfg, args.out, (w, h), progress=bar.at)
+        out = compare(cfg, args.out, (w, h), progress=bar.at, bodies=bodies)
     finally:
         bar.close()
-    print(f"side-by-side video: {out / 'compare.mp4'} (episodes in {out / 'grid'} and "
-          f"{out / 'mujoco'})")
+    print(f"side-by-side video: {out / 'compare.mp4'} (episodes in "
+          f"{' and '.join(str(out / n) for n in names)})")
     return 0
 
 
 def _validate(args: argparse.Namespace) -> int:
     from embodied_pet.validate import parse_seeds, validate
 
-    names = [b.strip() for b in args.bodies.split(",") if b.strip()]
-    rooms = [r.strip() for r in args.rooms.split(",") if r.strip()]
+    names = _names(args.bodies)
+    rooms = _names(args.rooms)
     seeds = parse_seeds(args.seeds)
     bar = _Progress(args.quiet, "episode", "validate")
     try:
@@ -337,10 +382,11 @@ def _run(args: argparse.Namespace) -> int:
     from embodied_pet import runner
 
     cfg = resolve_config(args)
-    _select_gl(cfg)
+    kind = config_mod.body_kind(cfg)
+    _select_gl(cfg, [kind])
     out = args.out or Path("runs") / (
-        f"{cfg['body']}-seed{cfg['seed']}-{time.strftime('%Y%m%d-%H%M%S')}")
-    bar = _Progress(args.quiet, "tick", f"{cfg['body']} pet", cfg["ticks"])
+        f"{kind.name}-seed{cfg['seed']}-{time.strftime('%Y%m%d-%H%M%S')}")
+    bar = _Progress(args.quiet, "tick", f"{kind.name} pet", cfg["ticks"])
     try:
         ep = runner.run(cfg, out, recorders=runner.recorders_for(cfg), progress=bar.at,
                         keep_failed=args.keep_failed, unique=args.out is None)

@@ -1,8 +1,10 @@
 """Run configuration: every threshold, rate and option, the paper's values as defaults, validated.
 
-A configuration is plain data (JSON-able). :func:`load` merges a JSON file over the defaults and
-:func:`validate` checks every field; a bad value raises :class:`ConfigError` naming the field and
-the allowed values.
+A configuration is plain data (JSON-able): the run's fields, the arbiter's levels (from the step
+library's policies), one section per body (its settings type's fields, named by the body) and
+the recording's options. :func:`resolve` builds it from the defaults of its library and body and
+a config file's fields; :func:`validate` checks every field; a bad value raises
+:class:`ConfigError` naming the field and the allowed values.
 """
 
 from __future__ import annotations
@@ -15,6 +17,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from embodied_pet.bodies import contract, registry
+from embodied_pet.bodies.kind import BodyKind, Settings
 from embodied_pet.core.arbiter import TriggerPolicy
 from embodied_pet.core.library import StepLibrary
 from embodied_pet.errors import ConfigError, check_one_of
@@ -25,6 +29,8 @@ __all__ = [
     "DEFAULTS",
     "DEFAULT_LIBRARY",
     "ConfigError",
+    "body_kind",
+    "body_settings",
     "defaults",
     "library",
     "load",
@@ -36,21 +42,18 @@ __all__ = [
 ]
 
 
-BODIES = ("mujoco", "grid")
-
 DEFAULTS: dict[str, Any] = {
-    "body": "mujoco",
+    "body": registry.DEFAULT_BODY,
     "ticks": 2000,
     "seed": 0,
     "library": DEFAULT_LIBRARY,
     "arbiter": {},  # the library's policies (the paper's), below
     "heading_tolerance_deg": 30.0,
     "trace": "full",
-    "grid": {},  # the layout and GridRates' defaults (the paper's rates), below
-    "mujoco": {},  # MujocoSettings' defaults, below
+    # then a section per built-in body: its settings' defaults, below
     "record": {
         "video": True,
-        "camera": "overview",
+        "camera": None,  # the body's first camera (the MuJoCo pet: overview)
         "size": [640, 480],
         "fps": 30,
         "video_every": 1,
@@ -74,20 +77,40 @@ MIN_FPS = 1
 MIN_SPEED, MAX_SPEED = 0.05, 1000.0
 """Playback speeds (simulated seconds per video second) a video may have."""
 
-CAMERAS = ("overview", "chase", "follow")
-"""The pet scene's cameras (models/scene.xml, pet.xml)."""
 MIN_SIZE = (320, 240)
 MAX_SIZE = (1920, 1080)
-QUALITIES = ("fast", "balanced", "high")
+QUALITIES = contract.QUALITIES
 GL_BACKENDS = BACKENDS
 
 
-def defaults(lib: StepLibrary | None = None) -> dict[str, Any]:
-    """A fresh copy of the default configuration; with ``lib``, its policies as the arbiter's."""
+def defaults(lib: StepLibrary | None = None,
+             bodies: tuple[BodyKind, ...] = ()) -> dict[str, Any]:
+    """A fresh copy of the default configuration; with ``lib``, its policies as the arbiter's;
+    with ``bodies`` (plug-ins), their sections too."""
     cfg = copy.deepcopy(DEFAULTS)
     if lib is not None:
         cfg["arbiter"] = arbiter_fields(lib.policies)
+    for kind in bodies:
+        cfg.setdefault(kind.name, kind.defaults())
     return cfg
+
+
+def body_kind(cfg: Mapping[str, Any]) -> BodyKind:
+    """The kind of body a configuration names (``body``: a registered name or a plug-in)."""
+    return registry.get(cfg["body"])
+
+
+def camera(cfg: Mapping[str, Any]) -> str:
+    """The video camera: ``record.camera``, else the body's first (empty: it has none)."""
+    kind = body_kind(cfg)
+    chosen = cfg["record"]["camera"]
+    return chosen if chosen is not None else (kind.cameras[0] if kind.cameras else "")
+
+
+def body_settings(cfg: Mapping[str, Any]) -> Settings:
+    """The validated settings of the configuration's body (its section)."""
+    kind = body_kind(cfg)
+    return kind.parse(cfg[kind.name])
 
 
 def library(cfg: dict[str, Any]) -> StepLibrary:
@@ -159,19 +182,27 @@ def load(path: str | Path, library_name: str | None = None) -> dict[str, Any]:
 
 
 def resolve(config: Mapping[str, Any] | str | Path | None = None,
-            library_name: str | None = None) -> dict[str, Any]:
-    """A configuration (not yet validated): the defaults of its step library, then ``config``
-    (a config file's path, or its fields as a mapping), with ``library`` set.
+            library_name: str | None = None, body: str | None = None) -> dict[str, Any]:
+    """A configuration (not yet validated): the defaults of its step library and body, then
+    ``config`` (a config file's path, or its fields as a mapping), with ``library`` and
+    ``body`` set.
 
     The library is ``library_name`` when given, else the one ``config`` names, else the
-    default; its policies give the ``arbiter`` section's fields.
+    default; its policies give the ``arbiter`` section's fields. The body likewise; a body
+    from outside the registry adds its section.
+
+    Raises:
+        ConfigError: an unknown library, body or field.
     """
     if isinstance(config, (str, Path)):
         config = read(config)
     data = dict(config or {})
     name = library_name or data.get("library") or DEFAULT_LIBRARY
-    return merge(defaults(load_library(name) if isinstance(name, str) else None),
-                 {**data, "library": name})
+    body = registry.canonical(body or data.get("body") or registry.DEFAULT_BODY)
+    plugins = tuple(registry.get(b) for b in dict.fromkeys((body, data.get("body")))
+                    if isinstance(b, str) and b not in registry.BUILTIN)
+    return merge(defaults(load_library(name) if isinstance(name, str) else None, plugins),
+                 {**data, "library": name, "body": body})
 
 
 def _number(cfg: dict[str, Any], key: str, where: str, lo: float, hi: float,
@@ -193,7 +224,7 @@ def _integer(cfg: dict[str, Any], key: str, lo: int, hi: int, where: str = "") -
 
 def validate(cfg: dict[str, Any]) -> dict[str, Any]:
     """Check every field; return ``cfg`` unchanged or raise ConfigError."""
-    check_one_of("body", cfg["body"], BODIES)
+    kind = body_kind(cfg)
     _integer(cfg, "ticks", 1, MAX_TICKS)
     _integer(cfg, "seed", 0, MAX_SEED)
     lib = library(cfg)
@@ -217,23 +248,16 @@ def validate(cfg: dict[str, Any]) -> dict[str, Any]:
             )
     _number(cfg, "heading_tolerance_deg", "", 1.0, 89.0)
     check_one_of("trace", cfg["trace"], TRACE_MODES)
-    grid = cfg["grid"]
-    from embodied_pet.bodies.grid.world import LAYOUTS
-
-    check_one_of("grid.layout", grid["layout"], sorted(LAYOUTS))
-    for key in ("hunger_per_move", "hunger_per_eating_tick", "play_per_idle_tick",
-                "play_per_playing_tick"):
-        _number(grid, key, "grid.", -1.0, 1.0)
-    for key in ("initial_hunger", "initial_play"):
-        _number(grid, key, "grid.", 0.0, 1.0)
-    from embodied_pet.bodies.mujoco.settings import MujocoSettings
-
-    faults = MujocoSettings.from_dict(cfg["mujoco"]).faults
-    late = [f"{name}@{tick}" for name, tick in faults if tick >= cfg["ticks"]]
-    if late and cfg["body"] == "mujoco":
-        raise ConfigError(f"fault {late[0]} comes after the run's last tick ({cfg['ticks'] - 1}): "
-                          "give a tick below ticks")
-    _validate_record(cfg["record"])
+    for other in registry.kinds():  # every section a file may set, the run's body's or not
+        if other.name != kind.name and other.name in cfg:
+            other.parse(cfg[other.name])
+    if kind.name not in cfg:
+        raise ConfigError(f"the configuration has no {kind.name!r} section for its body "
+                          f"{cfg['body']!r}")
+    settings = kind.parse(cfg[kind.name])
+    if kind.check is not None:
+        kind.check(settings, cfg["ticks"])
+    _validate_record(cfg["record"], kind)
     stretch, ticks = cfg["record"]["video_ticks"], cfg["ticks"]
     if cfg["record"]["video"] and stretch is not None and stretch[1] > ticks:
         raise ConfigError(f"record.video_ticks {stretch[0]}:{stretch[1]} ends after the run "
@@ -242,11 +266,16 @@ def validate(cfg: dict[str, Any]) -> dict[str, Any]:
     return cfg
 
 
-def _validate_record(rec: dict[str, Any]) -> None:
+def _validate_record(rec: dict[str, Any], kind: BodyKind) -> None:
     for key in ("video", "rerun", "rerun_images"):
         if not isinstance(rec[key], bool):
             raise ConfigError(f"record.{key} must be true or false, got {rec[key]!r}")
-    check_one_of("record.camera", rec["camera"], CAMERAS)
+    if rec["camera"] is not None:
+        if not kind.cameras:
+            raise ConfigError(f"record.camera: the {kind.name} body has no cameras (it draws "
+                              f"itself); got {rec['camera']!r}, give none")
+        check_one_of(f"record.camera (a camera of the {kind.name} body)", rec["camera"],
+                     kind.cameras)
     check_one_of("record.quality", rec["quality"], QUALITIES)
     check_one_of("record.gl", rec["gl"], (*GL_BACKENDS, None))
     size = rec["size"]
@@ -288,13 +317,11 @@ def policies(cfg: dict[str, Any]) -> tuple[TriggerPolicy, ...]:
 
 
 def _body_defaults() -> None:
-    """Fill DEFAULTS from the one place each default lives (the paper's values)."""
-    from embodied_pet.bodies.grid.body import GridRates
-    from embodied_pet.bodies.mujoco.settings import MujocoSettings
-
+    """Fill DEFAULTS from the one place each default lives (the paper's values): the default
+    library's policies and each built-in body's settings."""
     DEFAULTS["arbiter"] = arbiter_fields(load_library(DEFAULT_LIBRARY).policies)
-    DEFAULTS["grid"] = {"layout": "open", **dataclasses.asdict(GridRates())}
-    DEFAULTS["mujoco"] = MujocoSettings().to_dict()
+    for kind in registry.kinds():
+        DEFAULTS[kind.name] = kind.defaults()
 
 
 _body_defaults()

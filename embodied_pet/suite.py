@@ -13,23 +13,24 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from embodied_pet.config import BODIES
+from embodied_pet.bodies import registry
 from embodied_pet.envs.dm import PetEnvironment
 from embodied_pet.envs.task import TASKS, PetTask
 
-ALL_TASKS = tuple((body, task) for body in BODIES for task in TASKS)
-"""Every (body, task) pair ``load`` accepts."""
+ALL_TASKS = tuple((body, task) for body in registry.names() for task in TASKS)
+"""Every (built-in body, task) pair ``load`` accepts (a plug-in body runs every task too)."""
 
 
-def load(body: str = "mujoco", task: str = "forage", room: str | None = None,
+def load(body: str = registry.DEFAULT_BODY, task: str = "forage", room: str | None = None,
          seed: int | None = None, *, ticks: int | None = None, library: str | None = None,
          config: Mapping[str, Any] | str | Path | None = None, pixels: bool = False,
-         size: tuple[int, int] = (320, 240), camera: str = "overview",
+         size: tuple[int, int] = (320, 240), camera: str | None = None,
          quality: str = "fast") -> PetEnvironment:
     """A dm_env environment of ``task`` on ``body``.
 
     Args:
-        body: ``mujoco`` or ``grid``.
+        body: a registered body (``mujoco``, ``grid``) or a plug-in (``module:attr``,
+            ``path/to/file.py:attr``).
         task: ``forage``.
         room: a room of the body, or ``default``.
         seed: the first episode's seed (later ones are drawn from a generator it seeds).

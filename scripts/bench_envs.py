@@ -12,7 +12,7 @@ do not.
   the run folder is not);
 - *env*: ``gymnasium.make("embodied_pet/Pet-v0", ...)`` (made once), ``reset(seed=S)`` (builds
   the body), then for every tick ``StructuralPolicy`` on the observation, ``env.step`` through
-  Gymnasium's wrappers and an ``EpisodeRecorder`` row, then ``policy.close()``: the same work
+  Gymnasium's wrappers and an ``EpisodeLog`` row, then ``policy.close()``: the same work
   plus the interface.
 
 Both must write the same episode.csv; the script says so and prints ticks/s and env/run per
@@ -33,7 +33,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: headless
 import gymnasium
 
 from embodied_pet import cli, runner
-from embodied_pet.envs import ENV_ID, EpisodeRecorder, StructuralPolicy
+from embodied_pet.envs import ENV_ID, EpisodeLog, StructuralPolicy
 from embodied_pet.envs.gym import task_of
 
 
@@ -45,7 +45,7 @@ def lockstep(cfg: dict, env: gymnasium.Env, seed: int) -> tuple[float, float, bo
     t1 = clock()
     policy = StructuralPolicy()
     obs, _ = env.reset(seed=seed)
-    recorder = EpisodeRecorder(task_of(env), policy)
+    recorder = EpisodeLog(task_of(env), policy)
     t2 = clock()
     run_s, env_s = t1 - t0, t2 - t1
     for i in range(cfg["ticks"]):

@@ -40,8 +40,14 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: headless
 import mujoco
 
 from embodied_pet import config, runner
+from embodied_pet.bodies.mujoco.body import MujocoBody
 
 OLD_MODEL = Path(__file__).resolve().parent / "fixtures" / "scene_v1.xml"
+
+
+def _pet(ep: runner.Episode) -> MujocoBody:
+    assert isinstance(ep.body, MujocoBody)
+    return ep.body
 
 
 def _config(ticks: int, seed: int) -> dict[str, Any]:
@@ -51,7 +57,8 @@ def _config(ticks: int, seed: int) -> dict[str, Any]:
 def record_controls(ticks: int, seed: int) -> tuple[mujoco.MjModel, mujoco.MjData, list]:
     """The model, its start state and the episode's (ctrl, nstep) sequence."""
     ep = runner.build(_config(ticks, seed), record_trace=False)
-    m, d = ep.body._m, ep.body._d
+    body = _pet(ep)
+    m, d = body._m, body._d
     start = copy.copy(d)
     calls: list[tuple[list[float], int]] = []
 
@@ -59,7 +66,7 @@ def record_controls(ticks: int, seed: int) -> tuple[mujoco.MjModel, mujoco.MjDat
         calls.append((d.ctrl.tolist(), nstep))
         mujoco.mj_step(m, d, nstep)
 
-    ep.body.drive.step = recording_step
+    body.drive.step = recording_step
     for _ in range(ticks):
         runner.step(ep)
     return m, start, calls
@@ -108,8 +115,9 @@ def split(ticks: int, seed: int) -> dict[str, float]:
     ep = runner.build(_config(ticks, seed), record_trace=False)
     physics, body_tick, agent_tick = [0.0], [0.0], [0.0]
 
-    ep.body.drive.step = _timed(mujoco.mj_step, physics)
-    ep.body.tick = _timed(ep.body.tick, body_tick)  # type: ignore[method-assign]
+    body = _pet(ep)
+    body.drive.step = _timed(mujoco.mj_step, physics)
+    body.tick = _timed(body.tick, body_tick)  # type: ignore[method-assign]
     ep.agent.tick = _timed(ep.agent.tick, agent_tick)  # type: ignore[method-assign]
     t0 = time.perf_counter()
     for _ in range(ticks):

@@ -25,8 +25,9 @@ from pathlib import Path
 from typing import Any
 
 from embodied_pet import config, runner
+from embodied_pet.bodies import registry
 from embodied_pet.record.rerun_log import RerunRecorder
-from embodied_pet.record.run_folder import RunFolder
+from embodied_pet.runner.folder import RunFolder
 
 
 def episode(cfg: dict[str, Any], record: bool, out: Path) -> dict[str, float]:
@@ -90,7 +91,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--ticks", type=int, default=2000)
     ap.add_argument("--repeats", type=int, default=3, help="pairs on mujoco; grid runs 3x as many")
-    ap.add_argument("--bodies", nargs="+", default=["mujoco", "grid"], choices=config.BODIES)
+    ap.add_argument("--bodies", nargs="+", default=["mujoco", "grid"], choices=registry.names())
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         results = {b: bench(b, args.ticks, args.repeats * (3 if b == "grid" else 1), Path(tmp))

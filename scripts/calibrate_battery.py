@@ -44,6 +44,7 @@ def episode_joules_per_metre(ticks: int, seed: int) -> dict[str, tuple[float, fl
     cfg = config.validate({**config.defaults(), "ticks": ticks, "seed": seed})
     ep = runner.build(cfg, record_trace=False)
     body = ep.body
+    assert isinstance(body, MujocoBody)
     out = {"all": [0.0, 0.0], "moving": [0.0, 0.0]}
     x, y, _, _ = body.pose()
     for _ in range(ticks):

@@ -57,7 +57,7 @@ def main() -> None:
     args = p.parse_args()
     IMAGES.mkdir(parents=True, exist_ok=True)
     gl.select()
-    from embodied_pet.record.compare import compare
+    from embodied_pet.runner.pair import compare
 
     with tempfile.TemporaryDirectory() as tmp:
         for body in ("grid", "mujoco"):

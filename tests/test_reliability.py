@@ -17,6 +17,7 @@ import pytest
 from embodied_pet import cli as cli_mod
 from embodied_pet import config, runner
 from embodied_pet.errors import EXIT_BAD_INPUT, EXIT_UNEXPECTED
+from embodied_pet.runner import runs
 
 LIBS = Path(__file__).parent / "validate" / "libs"
 MODELS = Path(__file__).parents[1] / "models"
@@ -80,7 +81,7 @@ def test_a_full_disk_exits_2_and_leaves_nothing(tmp_path, monkeypatch, capsys):
     def full(*_a, **_k):
         raise OSError(errno.ENOSPC, "No space left on device", "fig4_needs.png")
 
-    monkeypatch.setattr(runner, "write_artifacts", full)
+    monkeypatch.setattr(runs, "write_artifacts", full)
     code = cli_mod.main([*GRID, "--ticks", "20", "--out", str(tmp_path / "run")])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == EXIT_BAD_INPUT and len(err) == 1 and "the disk is full" in err[0]
@@ -129,7 +130,7 @@ def test_a_run_that_cannot_write_its_lock_sweeps_dead_runs_and_leaves_no_lock(tm
 def test_a_sweep_never_creates_the_lock_it_looks_at(tmp_path):
     """A live run removes its owner file just before renaming its folder in: a sweeper that
     listed the folder earlier must not recreate the file, lock it and remove the folder."""
-    from embodied_pet.record.run_folder import _acquire_quietly, _Lock
+    from embodied_pet.runner.folder import _acquire_quietly, _Lock
 
     gone = tmp_path / ".run.abc.tmp" / ".embodied-pet-owner"
     gone.parent.mkdir()
@@ -455,7 +456,8 @@ def test_odor_noise_bursts_that_overlap_end_with_the_last_and_restore_the_noise(
 @pytest.mark.parametrize("args,says", [
     (["--fault", "meteor@10"], "--fault must be NAME@TICK with NAME one of"),
     (["--fault", "push"], "--fault must be NAME@TICK"),
-    (["--body", "grid", "--fault", "push@3"], "--fault applies to the MuJoCo pet"),
+    (["--body", "grid", "--fault", "push@3"],
+     "--fault applies to a body with faults (mujoco); the grid body has none"),
     (["--fault", "push@\u00b2"], "--fault must be NAME@TICK"),
     (["--fault", "flip@5"], "fault flip@5 comes after the run's last tick (4)"),
 ])

@@ -58,7 +58,10 @@ class Primitive:
 class Body(Protocol):
     """What the cognitive core needs from a body: primitives, need signals and a clock."""
 
-    primitives: Mapping[str, Primitive]
+    @property
+    def primitives(self) -> Mapping[str, Primitive]:
+        """The body's primitives by symbol."""
+        ...
 
     def need(self, name: str) -> float:
         """Current value of a need signal, in [0, 1]."""

@@ -11,7 +11,7 @@ structural agent drives either through :class:`StructuralPolicy`.
 
 from gymnasium.envs.registration import register, registry
 
-from embodied_pet.envs.episode import EpisodeRecorder, Played, play
+from embodied_pet.envs.episode import EpisodeLog, Played, play
 from embodied_pet.envs.interface import ACTION_NAMES, MOVEMENTS, ActionError
 from embodied_pet.envs.policy import StructuralPolicy
 from embodied_pet.envs.task import TASKS, EpisodeEnded, PetTask
@@ -22,4 +22,4 @@ if ENV_ID not in registry:
     register(id=ENV_ID, entry_point="embodied_pet.envs.gym:PetEnv")
 
 __all__ = ["ACTION_NAMES", "ENV_ID", "MOVEMENTS", "TASKS", "ActionError", "EpisodeEnded",
-           "EpisodeRecorder", "PetTask", "Played", "StructuralPolicy", "play"]
+           "EpisodeLog", "PetTask", "Played", "StructuralPolicy", "play"]

@@ -17,12 +17,13 @@ import gymnasium
 
 from embodied_pet.envs.gym import task_of
 from embodied_pet.envs.task import PetTask
-from embodied_pet.record.episode import EpisodeTable, columns
 from embodied_pet.runner import episode_row
+from embodied_pet.runner.table import EpisodeTable, columns
 
 
-class EpisodeRecorder:
-    """Builds one episode's table: call :meth:`record` after every env step.
+class EpisodeLog:
+    """Builds one episode's table: call :meth:`record` after every env step (a log the caller
+    keeps, not a run's recorder: it writes no file).
 
     Args:
         task: the environment's task (``env.unwrapped.task``, ``environment.task``), reset.
@@ -32,7 +33,7 @@ class EpisodeRecorder:
 
     def __init__(self, task: PetTask, policy: Any = None) -> None:
         if task.body is None:
-            raise RuntimeError("EpisodeRecorder: reset the environment first")
+            raise RuntimeError("EpisodeLog: reset the environment first")
         lib = task.library
         self.task, self.policy = task, policy
         self.needs = lib.needs
@@ -42,6 +43,7 @@ class EpisodeRecorder:
     def record(self) -> None:
         """Append the row of the tick that just passed (runner.step's row)."""
         task = self.task
+        assert task.body is not None, "reset the environment first"
         self.table.append(episode_row(
             task.tick - 1, task.body, task.need, self.needs,
             getattr(self.policy, "active_process", None), self.processes, task.activity,
@@ -82,7 +84,7 @@ def play(env: gymnasium.Env[Any, Any], policy: Callable[[Mapping[str, Any]], Any
         reset()
     env.action_space.seed(seed)
     obs, _ = env.reset(seed=seed)
-    recorder = EpisodeRecorder(task_of(env), policy)
+    recorder = EpisodeLog(task_of(env), policy)
     ret, drives, done = 0.0, [], False
     info: dict[str, Any] = {}
     while not done:

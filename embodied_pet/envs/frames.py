@@ -1,17 +1,14 @@
-"""Frames of an env episode: the MuJoCo camera through dm_control's ``physics.render``, or the
-grid room drawn with numpy (:class:`~embodied_pet.record.frames.GridFrames`)."""
+"""Frames of an env episode, from the body's view: the MuJoCo pet's camera, the grid room drawn
+with numpy, or a plug-in body's own frames."""
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from typing import Any
-
-import numpy as np
-
 from embodied_pet import gl
+from embodied_pet.bodies.contract import Body, FrameSource
+from embodied_pet.bodies.kind import BodyKind
+from embodied_pet.colours import activity_colours
+from embodied_pet.core.library import StepLibrary
 from embodied_pet.errors import ConfigError
-from embodied_pet.record.colours import activity_colours
-from embodied_pet.record.frames import QUALITIES, GridFrames
 
 _GL_CHOSEN = False
 
@@ -25,38 +22,26 @@ def select_gl() -> None:
         _GL_CHOSEN = True
 
 
-def frame_source(body: Any, library: Any, size: tuple[int, int], camera: str, quality: str,
-                 trail: Sequence[tuple[float, float, str]]) -> Callable[[], np.ndarray]:
-    """A function that renders ``body`` now, a (height, width, 3) uint8 array.
+def frame_source(kind: BodyKind, body: Body, library: StepLibrary, size: tuple[int, int],
+                 camera: str, quality: str) -> FrameSource:
+    """The frame source of ``body`` (its kind's view).
 
     Args:
-        body: the episode's body; a MuJoCo one renders its ``physics`` from ``camera``.
         library: the step library (the grid colours its consummatory activities).
         size: (width, height).
-        camera, quality: the MuJoCo camera and render preset (``record.frames.QUALITIES``).
-        trail: the grid pet's recent (x, y, activity), oldest first, read at each frame.
+        camera, quality: the body's camera and render preset.
 
     Raises:
-        ConfigError: the size exceeds the model's off-screen buffer.
-        GLBackendError: MuJoCo cannot make a rendering context; the message says how to fix it.
+        ConfigError: the body has no view, or cannot draw frames of ``size``.
+        GLBackendError: the renderer cannot make a GL context; the message says how to fix it.
     """
-    w, h = size
-    physics = getattr(body, "physics", None)
-    if physics is None:
-        frames = GridFrames(body, size, activity_colours=activity_colours(library))
-        return lambda: frames.render(trail)
-    select_gl()
-    q, model = QUALITIES[quality], physics.model.ptr
-    ow, oh = model.vis.global_.offwidth, model.vis.global_.offheight
-    if w > ow or h > oh:
-        raise ConfigError(f"size {w}x{h} exceeds the model's off-screen buffer {ow}x{oh}")
-    model.vis.quality.offsamples = q.msaa  # read once, when the rendering context is made
-    flags = {"shadow": q.shadow, "reflection": q.reflection, "skybox": q.skybox}
+    if kind.view is None:
+        raise ConfigError(f"the {kind.name} body has no view: it cannot render frames")
+    if kind.gl:
+        select_gl()
     try:
-        physics.contexts  # noqa: B018 - make the GL context now, to report a failure here
-    except Exception as err:
-        backend = gl.imported_backend() or ""
-        raise gl.GLBackendError(
-            f"MuJoCo rendering failed with MUJOCO_GL={backend}: {err}; fix: "
-            f"{gl.FIXES.get(backend, 'set MUJOCO_GL=egl or osmesa')}") from err
-    return lambda: physics.render(h, w, camera_id=camera, render_flag_overrides=flags)
+        return kind.view(body).frames(size, camera, quality, 0, activity_colours(library))
+    except gl.GLBackendError:
+        raise
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from None

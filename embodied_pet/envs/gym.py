@@ -17,6 +17,8 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
+from embodied_pet import config as config_mod
+from embodied_pet.bodies import registry
 from embodied_pet.envs.interface import MOVEMENTS, Field
 from embodied_pet.envs.task import SEED_BOUND, EpisodeEnded, PetTask
 from embodied_pet.errors import ConfigError, check_one_of
@@ -35,7 +37,8 @@ class PetEnv(gymnasium.Env[dict[str, Any], np.int64]):
     """The pet's forage task as a Gymnasium environment (one step is one tick).
 
     Args:
-        body: ``mujoco`` or ``grid``.
+        body: a registered body (``mujoco``, ``grid``) or a plug-in (``module:attr``,
+            ``path/to/file.py:attr``).
         render_mode: ``rgb_array`` or None.
         room, seed, ticks, library, config, task, pixels, size, camera, quality: as for
             :class:`~embodied_pet.envs.task.PetTask`.
@@ -43,11 +46,11 @@ class PetEnv(gymnasium.Env[dict[str, Any], np.int64]):
 
     metadata = {"render_modes": list(RENDER_MODES), "render_fps": 2}  # noqa: RUF012 - Gymnasium's
 
-    def __init__(self, body: str = "mujoco", render_mode: str | None = None, *,
+    def __init__(self, body: str = registry.DEFAULT_BODY, render_mode: str | None = None, *,
                  room: str | None = None, seed: int | None = None, ticks: int | None = None,
                  library: str | None = None, config: Mapping[str, Any] | str | Path | None = None,
                  task: str = "forage", pixels: bool = False, size: tuple[int, int] = (320, 240),
-                 camera: str = "overview", quality: str = "fast") -> None:
+                 camera: str | None = None, quality: str = "fast") -> None:
         check_one_of("render_mode", render_mode, (None, *RENDER_MODES))
         self.task = PetTask(config, body=body, room=room, seed=seed, ticks=ticks, library=library,
                             task=task, pixels=pixels, size=size, camera=camera, quality=quality,
@@ -55,7 +58,7 @@ class PetEnv(gymnasium.Env[dict[str, Any], np.int64]):
         self.render_mode = render_mode
         self.observation_space = spaces.Dict([(f.name, space(f)) for f in self.task.fields])
         self.action_space = spaces.Discrete(len(MOVEMENTS))
-        seconds = self.task.config["mujoco"]["tick_seconds"] if body == "mujoco" else 1.0
+        seconds = config_mod.body_settings(self.task.config).tick_seconds
         self.metadata = {**self.metadata, "render_fps": 1.0 / seconds}
         self._first = True
 
@@ -92,7 +95,7 @@ class PetEnv(gymnasium.Env[dict[str, Any], np.int64]):
 
     def _info(self) -> dict[str, Any]:
         task = self.task
-        return {"tick": task.tick, "time": float(task.body.time), "activity": task.activity,
+        return {"tick": task.tick, "time": float(task._body().time), "activity": task.activity,
                 "drive": task.drive_level}
 
 

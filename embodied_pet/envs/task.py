@@ -29,16 +29,14 @@ from typing import Any
 import numpy as np
 
 from embodied_pet import config as config_mod
-from embodied_pet.bodies.factory import make_body
-from embodied_pet.config import BODIES, CAMERAS
+from embodied_pet.bodies.contract import QUALITIES, Body, FrameSource
+from embodied_pet.bodies.kind import BodyKind
 from embodied_pet.core.conditions import Tolerance
 from embodied_pet.core.needs import DerivedNeeds
 from embodied_pet.envs.frames import frame_source, select_gl
 from embodied_pet.envs.interface import PRIMITIVES_OF, Field, check_action, encode, fields
 from embodied_pet.errors import ConfigError, SimulationError, check_one_of
-from embodied_pet.record.frames import QUALITIES
 from embodied_pet.skills.pet import PRIMITIVES
-from embodied_pet.validate.jobs import job_config, resolve_room, room_choices
 
 TASKS = ("forage",)
 """The tasks: ``forage``, the paper's pet keeping its needs low (eat at the docks, play)."""
@@ -65,7 +63,8 @@ def task_config(config: Mapping[str, Any] | str | Path | None = None, *, body: s
     and recording off.
 
     Args:
-        body: ``mujoco`` or ``grid``.
+        body: a registered body (``mujoco``, ``grid``) or a plug-in (``module:attr``,
+            ``path/to/file.py:attr``).
         room: a room of the body (MuJoCo: default, blocked, three_docks, small; grid: open,
             wall), or ``default`` for the body's default room.
         seed: the first episode's seed.
@@ -76,18 +75,16 @@ def task_config(config: Mapping[str, Any] | str | Path | None = None, *, body: s
         ConfigError: an unknown body, room or field, or a value out of range; the message
             names the value and the allowed ones.
     """
-    cfg = config_mod.resolve(config, library)
-    body = cfg["body"] if body is None else body
-    check_one_of("body", body, BODIES)
-    if room is None:
-        name = cfg["grid"]["layout"] if body == "grid" else cfg["mujoco"]["room"]
-    else:
-        check_one_of(f"room (of the {body} body)", room, room_choices(body))
-        name = resolve_room(body, room)
-        assert name is not None
-    cfg = job_config(cfg, body, name, cfg["seed"] if seed is None else seed,
-                     cfg["ticks"] if ticks is None else ticks)
-    cfg["mujoco"]["watchdog"] = "report"  # ``_end`` decides: tipping over terminates
+    cfg = config_mod.resolve(config, library, body)
+    kind = config_mod.body_kind(cfg)
+    if room is not None:
+        check_one_of(f"room (of the {kind.name} body)", room, kind.room_choices())
+        cfg[kind.name][kind.room_field] = kind.resolve_room(room)
+    cfg.update(seed=cfg["seed"] if seed is None else seed,
+               ticks=cfg["ticks"] if ticks is None else ticks)
+    cfg["record"].update(video=False, rerun=False, rerun_images=False)
+    if "watchdog" in cfg[kind.name]:
+        cfg[kind.name]["watchdog"] = "report"  # ``_end`` decides: tipping over terminates
     return config_mod.validate(cfg)
 
 
@@ -105,7 +102,8 @@ class PetTask:
         task: the task's name (``forage``).
         pixels: add the ``pixels`` field (a rendered frame) to every observation.
         size: (width, height) of rendered frames.
-        camera: the MuJoCo camera (overview, chase, follow); the grid draws its room.
+        camera: the body's camera (the MuJoCo pet: overview, chase, follow; default its
+            first); a body without cameras (the grid) draws itself.
         quality: the MuJoCo render preset (fast, balanced, high).
         render: frames will be rendered (the GL backend is chosen now, before MuJoCo loads).
 
@@ -117,15 +115,21 @@ class PetTask:
                  body: str | None = None, room: str | None = None, seed: int | None = None,
                  ticks: int | None = None, library: str | None = None, task: str = "forage",
                  pixels: bool = False, size: tuple[int, int] = (320, 240),
-                 camera: str = "overview", quality: str = "fast", render: bool = False) -> None:
+                 camera: str | None = None, quality: str = "fast",
+                 render: bool = False) -> None:
         check_one_of("task", task, TASKS)
         self.config = task_config(config, body=body, room=room, seed=seed, ticks=ticks,
                                   library=library)
         self.name = task
         self.library = config_mod.library(self.config)
+        self.kind: BodyKind = config_mod.body_kind(self.config)
         self.ticks: int = self.config["ticks"]
         self.tolerance = Tolerance(heading_deg=self.config["heading_tolerance_deg"])
-        check_one_of("camera", camera, CAMERAS)
+        kind = self.kind
+        if camera is None:
+            camera = kind.cameras[0] if kind.cameras else ""
+        elif kind.cameras:
+            check_one_of(f"camera (of the {kind.name} body)", camera, kind.cameras)
         check_one_of("quality", quality, QUALITIES)
         ok = (isinstance(size, (tuple, list)) and len(size) == 2
               and all(isinstance(v, int) and not isinstance(v, bool) and v > 0 for v in size))
@@ -136,17 +140,17 @@ class PetTask:
         self.fields: tuple[Field, ...] = fields(PRIMITIVES, self.library.needs,
                                                 self.size if pixels else None)
         self._primitive_fields = tuple(f.name for f in self.fields if f.name in PRIMITIVES)
-        self.body: Any = None
-        self.physics: Any = None  # the MuJoCo body's dm_control Physics; None on the grid
+        self.body: Body | None = None
+        self.physics: Any = None  # the body's dm_control Physics (the MuJoCo pet's); or None
         self.seed: int | None = None
         self.tick = 0
         self.ended: str | None = None  # why the episode ended, once it has
         self.derived = DerivedNeeds(self.library.derived_needs, self.tolerance)
         self._drive = 0.0
         self._trail: deque[tuple[float, float, str]] = deque(maxlen=TRAIL)
-        self._frames: Any = None
+        self._frames: FrameSource | None = None
         self._frame: tuple[int, np.ndarray] | None = None
-        if self.config["body"] == "mujoco" and (pixels or render):
+        if kind.gl and (pixels or render):
             select_gl()  # before MuJoCo is imported, so EGL then OSMesa can be tried
 
     # -- episodes ---------------------------------------------------------------------------
@@ -159,11 +163,11 @@ class PetTask:
         if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
             raise ConfigError(f"seed must be an integer >= 0, got {seed!r}")
         self._close_episode()
-        cfg = {**self.config, "seed": int(seed)}
-        body = make_body(cfg)
-        self.library.check(body.primitives, body.need_names, cfg["body"])
+        kind = self.kind
+        body = kind.build(self.config[kind.name], int(seed))
+        self.library.check(body.primitives, body.need_names, kind.name)
         self.body, self.seed, self.tick, self.ended = body, int(seed), 0, None
-        self.physics = getattr(body, "physics", None)
+        self.physics = body.physics
         self.derived = DerivedNeeds(self.library.derived_needs, self.tolerance)
         self._drive = drive([self.need(n) for n in self.library.needs])
         return self.observation()
@@ -183,14 +187,15 @@ class PetTask:
             raise EpisodeEnded(f"step() after the episode ended ({self.ended} at tick "
                                f"{self.tick}); call reset() first")
         for symbol in PRIMITIVES_OF[check_action(action)]:
-            body.primitives[symbol].initiate()
+            initiate = body.primitives[symbol].initiate
+            assert initiate is not None  # a motor primitive (the library checked the body)
+            initiate()
         body.tick()
         if self.derived.levels:
             self.derived.update(body.primitives, self.need)
         self.tick += 1
-        if self.physics is None:  # the grid frames' trail
-            x, y, _, _ = body.pose()
-            self._trail.append((x, y, self.activity))
+        x, y, _, _ = body.pose()  # the frames' trail (a body drawn without a physics)
+        self._trail.append((x, y, self.activity))
         before, self._drive = self._drive, drive([self.need(n) for n in self.library.needs])
         self.ended = self._end()
         terminated = self.ended is not None
@@ -208,12 +213,12 @@ class PetTask:
     def need(self, name: str) -> float:
         """A need's level now: a derived one, else the body's."""
         level = self.derived.levels.get(name)
-        return level.value if level is not None else self.body.need(name)
+        return level.value if level is not None else self._body().need(name)
 
     @property
     def activity(self) -> str:
         """What the pet did in the last tick (eating, playing, moving, idle, a derived need's)."""
-        return self.derived.activity(self.body.activity)
+        return self.derived.activity(self._body().activity)
 
     @property
     def drive_level(self) -> float:
@@ -222,7 +227,7 @@ class PetTask:
 
     def observation(self) -> dict[str, Any]:
         """The observation now: fresh arrays, in the order of :attr:`fields`."""
-        primitives = self.body.primitives
+        primitives = self._body().primitives
         obs: dict[str, Any] = {s: encode(primitives[s].read()) for s in self._primitive_fields}
         for n in self.library.needs:
             obs[n] = np.array(self.need(n), np.float64)
@@ -238,18 +243,23 @@ class PetTask:
         if self._frame is not None and self._frame[0] == self.tick:
             return self._frame[1].copy()
         if self._frames is None:
-            self._frames = frame_source(self.body, self.library, self.size, self.camera,
-                                        self.quality, self._trail)
-        frame = self._frames()
+            self._frames = frame_source(self.kind, self.body, self.library, self.size,
+                                        self.camera, self.quality)
+        frame = self._frames.render(self._trail)
         self._frame = (self.tick, frame)
         return frame.copy()
 
     # -- internals --------------------------------------------------------------------------
+    def _body(self) -> Body:
+        if self.body is None:
+            raise EpisodeEnded("no episode yet: call reset() first")
+        return self.body
+
     def _end(self) -> str | None:
         """Why the episode terminates now, or None."""
         if "hunger" in self.library.needs and self.need("hunger") >= 1.0:
             return "battery empty"
-        for v in getattr(self.body, "violations", ()):  # the body's watchdogs only report here
+        for v in self._body().violations:  # the body's watchdogs only report here
             if v.check == "tipped_over":
                 return "tipped over"
             if v.stops:  # out of the room, too fast: the physics went wrong, as before
@@ -257,13 +267,12 @@ class PetTask:
         return None
 
     def _close_episode(self, closing: bool = False) -> None:
-        if self.physics is not None and (self._frames is not None or closing):
-            # its GL contexts, ours or (on close) a caller's physics.render(): left to
-            # dm_control's exit hook, OSMesa's would be freed after the executor it needs has
-            # shut down; a caller's reference to an earlier episode's physics stays usable
-            self.physics.free()  # the body is not used again
+        if self._frames is not None:
+            self._frames.close()
+        if self.body is not None and closing:
+            # a caller's physics.render() GL contexts: left to dm_control's exit hook, OSMesa's
+            # would be freed after the executor it needs has shut down; a caller's reference
+            # to an earlier episode's physics stays usable until the env closes
+            self.body.close()
         self._frames, self._frame = None, None
         self._trail.clear()
-        close = getattr(self.body, "close", None)
-        if close is not None:
-            close()

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
-from embodied_pet.record.colours import need_colour
+from embodied_pet.colours import need_colour
 
 NEED_ORDER = ("hunger", "play")
 """The paper's needs, the default bars."""

@@ -34,10 +34,11 @@ import rerun as rr
 import rerun.blueprint as rrb
 from rerun.components import FillMode, InterpolationMode
 
-from embodied_pet.record.colours import need_colour
+from embodied_pet.bodies.scene import Scene
+from embodied_pet.colours import need_colour
+from embodied_pet.record.disk import write_failure
 from embodied_pet.record.explain import event_text
-from embodied_pet.record.rerun_scene import Scene, for_body, split_poses
-from embodied_pet.record.run_folder import write_failure
+from embodied_pet.record.watch import Folder, Watched
 
 APPLICATION_ID = "embodied_pet"
 FrameSource = Callable[[], np.ndarray | None]
@@ -53,13 +54,23 @@ RRD_FOOTER_MAGIC = b"RRF2FOOT"
 """How a complete rrd file (rerun 0.41, written with its footer) ends, before a 4-byte version."""
 
 
-def recording_id(cfg: dict[str, Any]) -> str:
-    """``<body>-seed<seed>-<config hash>``: equal for equal runs, so ``rrd compare`` works."""
+def recording_id(cfg: dict[str, Any], body: str | None = None) -> str:
+    """``<body>-seed<seed>-<config hash>``: equal for equal runs, so ``rrd compare`` works.
+
+    Args:
+        body: the body's name (default: the configuration's ``body``).
+    """
     digest = hashlib.sha1(json.dumps(cfg, sort_keys=True, default=str).encode()).hexdigest()[:8]
-    return f"{cfg['body']}-seed{cfg['seed']}-{digest}"
+    return f"{body or cfg['body']}-seed{cfg['seed']}-{digest}"
 
 
-def threshold_levels(episode: Any) -> dict[str, tuple[str, float]]:
+def split_poses(samples: list[list[float]]) -> tuple[np.ndarray, ...]:
+    """Pet translation and quaternion, ball translation and quaternion (quaternions x, y, z, w)."""
+    a = np.array(samples, dtype=np.float64).reshape(-1, 14)
+    return a[:, 0:3], a[:, [4, 5, 6, 3]], a[:, 7:10], a[:, [11, 12, 13, 10]]
+
+
+def threshold_levels(episode: Watched) -> dict[str, tuple[str, float]]:
     """``{series name: (need, level)}`` for every arbiter threshold, e.g. ``hunger_on``."""
     out: dict[str, tuple[str, float]] = {}
     for p in episode.agent.arbiter.policies:
@@ -121,20 +132,21 @@ class RerunRecorder:
         self._rec: rr.RecordingStream | None = None
 
     # -- the Recorder protocol --------------------------------------------------------------
-    def start(self, episode: Any, folder: Any) -> None:
+    def start(self, episode: Watched, folder: Folder) -> None:
         """Open the recording, send the blueprint and the static scene, subscribe to the trace."""
-        scene, self._sample = for_body(episode)
+        view = episode.view()
+        scene, self._sample = view.scene(), view.sampler()
         self.path = Path(folder.file("recording.rrd"))
-        cfg = episode.config
-        self._rec = rec = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id(cfg))
+        cfg, name = episode.config, episode.body_name
+        self._rec = rec = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id(cfg, name))
         rec.save(self.path, default_blueprint=blueprint(scene, self.images))
-        rec.send_recording_name(f"{cfg['body']} pet, seed {cfg['seed']}")
+        rec.send_recording_name(f"{name} pet, seed {cfg['seed']}")
         self._trail_z = scene.trail_z
         self._thresholds = threshold_levels(episode)
         self._col = {c: i for i, c in enumerate(episode.table.columns)}
         self._needs = tuple(episode.needs)
         self._processes = tuple((p.name, p.need) for p in episode.library.processes)
-        self._body_series = [c for c in ("soc", "upright") if c in self._col]
+        self._body_series = [c for c in scene.series if c in self._col]
         self._rows: list[tuple[Any, ...]] = []  # rows not sent yet
         self._last: tuple[Any, ...] | None = None
         self._first: tuple[int, float] | None = None
@@ -146,7 +158,7 @@ class RerunRecorder:
         self._log_static(rec, scene)
         episode.trace.subscribe(self._on_event)
 
-    def on_tick(self, episode: Any) -> None:
+    def on_tick(self, episode: Watched) -> None:
         """Buffer this tick's poses (and camera frame); send a chunk every ``chunk_ticks``."""
         self._poses.append(self._sample())
         row = self._last = episode.table.rows[-1]
@@ -159,7 +171,7 @@ class RerunRecorder:
         if len(self._rows) >= self.chunk_ticks:
             self._send(self._stream)
 
-    def finish(self, episode: Any) -> None:
+    def finish(self, episode: Watched) -> None:
         """Send what is buffered and the thresholds, flush, and close the file (with its footer)."""
         rec, last = self._stream, self._last
         self._send(rec, final=True)

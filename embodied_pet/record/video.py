@@ -29,7 +29,7 @@ from typing import Any, Self
 
 import numpy as np
 
-from embodied_pet.record.run_folder import write_failure
+from embodied_pet.record.disk import write_failure
 
 PRESETS = ("ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower",
            "veryslow")

@@ -12,34 +12,30 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from embodied_pet.config import CAMERAS
+from embodied_pet.bodies.contract import QUALITIES, FrameSource
+from embodied_pet.colours import activity_colours
 from embodied_pet.errors import check_one_of
-from embodied_pet.record.colours import activity_colours
 from embodied_pet.record.explain import HOLD_SECONDS, Explainer
 from embodied_pet.record.frame_clock import FrameClock
-from embodied_pet.record.frames import QUALITIES, GridFrames, MujocoFrames
 from embodied_pet.record.hud import HudState, draw_hud, layout
 from embodied_pet.record.video import VideoWriter, check_encoder, check_size
-
-PET_CAMERAS = CAMERAS
-"""Cameras of the MuJoCo pet's scene (the model is checked again when the recorder starts)."""
+from embodied_pet.record.watch import Folder, Watched
 
 VIDEO_NAME = "video.mp4"
 POSTER_NAME = "poster.png"
 """The video's poster frame (the frame half-way through), beside it."""
 
 
-def hud_state(episode: Any, thresholds: Mapping[str, Sequence[float]] | None = None,
+def hud_state(episode: Watched, thresholds: Mapping[str, Sequence[float]] | None = None,
               explainer: Explainer | None = None, chain: bool = False,
               tick: int | None = None) -> HudState:
     """The HUD's content from the episode as it is now (after a tick, or inside one).
 
     Args:
-        episode: a runner Episode.
+        episode: the episode (the runner's).
         thresholds: ``episode.thresholds``, when the caller has it at hand.
         explainer: says why (the latest conflict and adaptation) and which thresholds the needs
             just crossed.
@@ -61,34 +57,30 @@ def hud_state(episode: Any, thresholds: Mapping[str, Sequence[float]] | None = N
 
 
 class Panel:
-    """One episode's picture: its body's frame with the HUD over it.
+    """One episode's picture: its body's frame (from its view) with the HUD over it.
 
     Args:
-        episode: a runner Episode (its first row must exist before :meth:`frame`).
+        episode: the episode (its first row must exist before :meth:`frame`).
         size: (width, height) of the frame.
-        camera, quality: the MuJoCo camera and render preset (the grid body ignores them).
+        camera, quality: the body's camera and render preset (a body without cameras, the
+            grid pet, draws itself).
         hud: draw the overlay.
         hold_ticks: how many ticks the overlay keeps explaining a conflict.
         chain: the step row lists the active process's steps (see :class:`HudState`).
     """
 
-    def __init__(self, episode: Any, size: tuple[int, int], camera: str = "overview",
+    def __init__(self, episode: Watched, size: tuple[int, int], camera: str = "",
                  quality: str = "fast", hud: bool = True, hold_ticks: float = 90.0,
                  chain: bool = False) -> None:
         self.episode, self.size, self.hud, self.chain = episode, size, hud, chain
-        body = episode.body
         columns = episode.table.columns
         self._xy = tuple(columns.index(n) for n in ("x", "y", "activity"))
         self._thresholds = episode.thresholds
         motors = frozenset(s for s, spec in episode.library.primitives.items() if spec.motor)
         self.explainer = Explainer(episode.trace, motors, hold_ticks)
-        if hasattr(body, "physics"):
-            self.source: MujocoFrames | GridFrames = MujocoFrames(body.physics, size, camera,
-                                                                  quality)
-        else:
-            top = layout(size, tuple(episode.needs)).height if hud else 0
-            self.source = GridFrames(body, size, top=top,
-                                     activity_colours=activity_colours(episode.library))
+        top = layout(size, tuple(episode.needs)).height if hud else 0
+        self.source: FrameSource = episode.view().frames(
+            size, camera, quality, top, activity_colours(episode.library))
 
     def frame(self, tick: int | None = None, part: float = 1.0) -> np.ndarray:
         """The body now, with the overlay; a new (H, W, 3) uint8 array.
@@ -109,13 +101,12 @@ class Panel:
         """The body's frame and the overlay's content (None without a HUD), not yet drawn:
         the video writer draws it in its own thread (see :meth:`frame`)."""
         source = self.source
-        if isinstance(source, GridFrames):
+        recent: list[tuple[float, float, str]] = []
+        if source.history:
             x, y, a = self._xy
             rows = self.episode.table.rows
-            frame = source.render([(r[x], r[y], r[a]) for r in rows[-source.trail:]],
-                                  (rows[-2][x], rows[-2][y]) if len(rows) > 1 else None, part)
-        else:
-            frame = source.render()
+            recent = [(r[x], r[y], r[a]) for r in rows[max(0, len(rows) - source.history):]]
+        frame = source.render(recent, part)
         if not self.hud:
             return frame, None
         return frame, hud_state(self.episode, self._thresholds, self.explainer, self.chain, tick)
@@ -132,7 +123,8 @@ class VideoRecorder:
     after every ``every``-th tick without one (see :class:`FrameClock`).
 
     Args:
-        camera: MuJoCo camera (overview, chase, follow); ignored for the grid body.
+        camera: the body's camera (the MuJoCo pet: overview, chase, follow); empty for a
+            body without cameras.
         size: (width, height), multiples of 16.
         fps: frames per second of the video.
         every: without a speed, a frame after every ``every``-th tick.
@@ -147,7 +139,7 @@ class VideoRecorder:
         ValueError: an option out of range, naming the value and the allowed ones.
     """
 
-    def __init__(self, camera: str = "overview", size: tuple[int, int] = (640, 480),
+    def __init__(self, camera: str = "", size: tuple[int, int] = (640, 480),
                  fps: float = 30, every: int = 1, quality: str = "fast",
                  preset: str = "ultrafast", crf: int = 23, threads: int | None = 1,
                  hud: bool = True, speed: float | None = None,
@@ -158,7 +150,6 @@ class VideoRecorder:
         if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not fps > 0:
             raise ValueError(f"video fps must be a number > 0, got {fps!r}; e.g. 30")
         check_one_of("video quality", quality, QUALITIES)
-        check_one_of("video camera", camera, PET_CAMERAS)
         check_encoder(preset, crf, threads)
         self.camera, self.fps, self.every, self.quality = camera, fps, every, quality
         self.preset, self.crf, self.threads, self.hud = preset, crf, threads, hud
@@ -166,14 +157,15 @@ class VideoRecorder:
         self.clock = FrameClock(fps, every, speed, ticks)
         self.writer: VideoWriter | None = None
         self.panel: Panel | None = None
-        self._episode: Any = None
+        self._episode: Watched | None = None
         self._poster: Path | None = None
         self._poster_at = 0
         self._tick_start = 0.0
         self._latest: np.ndarray | None = None
+        self._periods = False  # the body calls back inside its ticks (frames at their times)
 
     # -- the Recorder protocol ----------------------------------------------------------------
-    def start(self, episode: Any, folder: Any) -> None:
+    def start(self, episode: Watched, folder: Folder) -> None:
         """Opens the frame source for the episode's body and the writer at the run folder."""
         body = episode.body
         self.clock = FrameClock(self.fps, self.every, self.speed, self.ticks)
@@ -190,22 +182,23 @@ class VideoRecorder:
         self._tick_start = body.time
         self._poster_at = self.clock.frames(episode.config["ticks"], length) // 2
         self._poster = Path(folder.file(POSTER_NAME))
-        if self.speed is not None and hasattr(body, "watch_periods"):
-            body.watch_periods(self._on_period)
+        self._periods = self.speed is not None and body.watch_periods(self._on_period)
 
     def _on_period(self) -> None:
         """Inside a tick (MuJoCo): the frames whose simulated time the physics has reached."""
         ep = self._episode
+        assert ep is not None
         body = ep.body
         tick = ep.agent.tick_count
         for _ in self.clock.due(tick, self._tick_start, body.time, body.tick_seconds):
             self._write(*self.panel.picture(tick))  # type: ignore[union-attr]
 
-    def on_tick(self, episode: Any) -> None:
-        """After a tick: its frames (all of them for the grid; without a speed, the tick's)."""
+    def on_tick(self, episode: Watched) -> None:
+        """After a tick: its frames (all of them for a body without control periods, the grid;
+        without a speed, the tick's)."""
         body = episode.body
         tick = episode.agent.tick_count - 1
-        if self.speed is None or not hasattr(body, "watch_periods"):
+        if not self._periods:
             for part in self.clock.due(tick, self._tick_start, body.time, body.tick_seconds):
                 self._write(*self.panel.picture(tick, part))  # type: ignore[union-attr]
         self._tick_start = body.time
@@ -224,7 +217,7 @@ class VideoRecorder:
         self.writer.write(frame, finish)
         self._latest = frame
 
-    def finish(self, episode: Any) -> None:
+    def finish(self, episode: Watched) -> None:
         """Finishes the video (renamed to video.mp4 in the run folder's staging area)."""
         try:
             if self.writer is not None:
@@ -258,7 +251,7 @@ class VideoRecorder:
         return self.writer.frames if self.writer is not None else 0
 
     def _close_source(self) -> None:
-        if self._episode is not None and hasattr(self._episode.body, "watch_periods"):
+        if self._episode is not None and self._periods:
             self._episode.body.watch_periods(None)
         if self.panel is not None:
             self.panel.close()

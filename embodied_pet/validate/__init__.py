@@ -19,6 +19,8 @@ from pathlib import Path
 from typing import Any
 
 from embodied_pet import config as config_mod
+from embodied_pet.bodies import registry
+from embodied_pet.bodies.kind import DEFAULT_ROOM, BodyKind
 from embodied_pet.errors import ConfigError
 from embodied_pet.libraries import DEFAULT_LIBRARY
 from embodied_pet.validate.backends import BACKENDS, run_jobs
@@ -28,7 +30,7 @@ from embodied_pet.validate.criteria import (
     load_criteria,
     unknown_metrics,
 )
-from embodied_pet.validate.jobs import DEFAULT_ROOM, Job, make_jobs, rooms_of
+from embodied_pet.validate.jobs import Job, make_jobs
 from embodied_pet.validate.report import Report
 
 __all__ = ["Criterion", "Report", "parse_seeds", "validate"]
@@ -56,15 +58,23 @@ def parse_seeds(text: str) -> list[int]:
 
 
 def _check_sweep(bodies: Sequence[str], rooms: Sequence[str], seeds: Sequence[int],
-                 ticks: int) -> None:
-    from embodied_pet.config import BODIES
+                 ticks: int) -> list[BodyKind]:
+    """The bodies of a valid sweep.
 
+    Raises:
+        ConfigError: no or an unknown body, room or seed, or a bad tick count.
+    """
     if not bodies:
-        raise ConfigError(f"--bodies names no body; choose from {list(BODIES)}")
+        raise ConfigError(f"--bodies names no body; choose from {list(registry.names())} or "
+                          "give a plug-in, 'module:attr' or 'path/to/file.py:attr'")
     for body in bodies:
-        if body not in BODIES:
-            raise ConfigError(f"--bodies: unknown body {body!r}; valid bodies: {list(BODIES)}")
-    known = {DEFAULT_ROOM} | {r for b in bodies for r in rooms_of(b)}
+        if not isinstance(body, str) or (body not in registry.BUILTIN
+                                         and not registry.is_plugin(body)):
+            raise ConfigError(f"--bodies: unknown body {body!r}; valid bodies: "
+                              f"{list(registry.names())} or a plug-in, 'module:attr' or "
+                              "'path/to/file.py:attr'")
+    kinds = registry.get_all(bodies)
+    known = {DEFAULT_ROOM} | {r for k in kinds for r in k.rooms}
     for room in rooms:
         if room not in known:
             raise ConfigError(f"--rooms: no body of {list(bodies)} has a room {room!r}; rooms: "
@@ -75,6 +85,7 @@ def _check_sweep(bodies: Sequence[str], rooms: Sequence[str], seeds: Sequence[in
         raise ConfigError("--seeds is empty; e.g. 0-7")
     if isinstance(ticks, bool) or not isinstance(ticks, int) or ticks < 1:
         raise ConfigError(f"--ticks must be an integer >= 1, got {ticks!r}")
+    return kinds
 
 
 def _probe(jobs: list[Job]) -> dict[str, dict[str, Any]]:
@@ -96,7 +107,7 @@ def _probe(jobs: list[Job]) -> dict[str, dict[str, Any]]:
     return names
 
 
-def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = ("grid", "mujoco"),
+def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DEFAULT_BODIES,
              rooms: Sequence[str] = (DEFAULT_ROOM,), seeds: Iterable[int] = range(8),
              ticks: int = 2000, workers: int | None = None, backend: str = "process",
              ray_address: str | None = None,
@@ -108,7 +119,8 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = ("grid", "m
 
     Args:
         library: the step library, ``module:attr`` or ``path/to/file.py:attr``.
-        bodies: ``grid``, ``mujoco``.
+        bodies: registered bodies (``grid``, ``mujoco``) or plug-ins (``module:attr``,
+            ``path/to/file.py:attr``).
         rooms: room names; each applies to the bodies that have it (``default``: every body's
             default room; grid rooms are its layouts ``open`` and ``wall``).
         seeds: the seeds of each (body, room).
@@ -130,7 +142,7 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = ("grid", "m
     """
     seeds = list(seeds)
     bodies, rooms = list(bodies), list(rooms)
-    _check_sweep(bodies, rooms, seeds, ticks)
+    kinds = _check_sweep(bodies, rooms, seeds, ticks)
     if backend not in BACKENDS:
         raise ConfigError(f"--backend must be one of {list(BACKENDS)}, got {backend!r}")
     if videos not in VIDEO_CHOICES:
@@ -144,13 +156,12 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = ("grid", "m
         raise ConfigError(f"--workers must be an integer >= 1, got {workers!r}")
     base = config_mod.resolve(config, library)
     jobs = make_jobs(base, bodies, rooms, seeds, ticks)
-    from embodied_pet.config import BODIES
-
-    room_names = {b: rooms_of(b) for b in BODIES}  # a file may speak of bodies not swept
+    # a file may speak of built-in bodies not swept
+    room_names = {k.name: k.rooms for k in (*registry.kinds(), *kinds)}
     if criteria is None:
         chosen: tuple[Criterion, ...] = DEFAULT_CRITERIA
     elif isinstance(criteria, (str, Path)):
-        chosen = load_criteria(criteria, BODIES, room_names)
+        chosen = load_criteria(criteria, list(room_names), room_names)
     else:
         chosen = tuple(criteria)
     for body, row in _probe(jobs).items():
@@ -170,7 +181,7 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = ("grid", "m
     results = run_jobs(jobs, backend, workers, ray_address, note)
     report = Report(library, jobs, results, chosen, parity_margin)
     if out is not None:
-        from embodied_pet.record.run_folder import RunFolder
+        from embodied_pet.runner.folder import RunFolder
 
         with RunFolder(out) as folder:
             if videos == "worst":

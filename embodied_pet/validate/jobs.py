@@ -17,11 +17,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from embodied_pet import metrics
-
-GRID_ROOMS = ("open", "wall")
-"""The grid body's rooms are its layouts."""
-DEFAULT_ROOM = "default"
-"""Names each body's default room (the grid's ``open`` layout, the MuJoCo ``default`` room)."""
+from embodied_pet.bodies import registry
+from embodied_pet.bodies.kind import BodyKind
 
 
 @dataclass(frozen=True)
@@ -30,7 +27,7 @@ class Job:
 
     Attributes:
         index: position in the sweep (results are ordered by it, whatever finishes first).
-        body, room, seed: what the episode is.
+        body, room, seed: what the episode is (``body``: the body's name).
         config: the episode's validated configuration (recording off).
     """
 
@@ -45,51 +42,37 @@ class Job:
         return f"{self.body}-{self.room}-seed{self.seed}"
 
 
-def rooms_of(body: str) -> tuple[str, ...]:
-    """The rooms a body can run in."""
-    if body == "grid":
-        return GRID_ROOMS
-    from embodied_pet.bodies.mujoco.rooms import ROOM_VARIANTS
-
-    return tuple(ROOM_VARIANTS)
-
-
-def room_choices(body: str) -> tuple[str, ...]:
-    """The names a body's room may be given by: ``default`` and its rooms, each once."""
-    rooms = rooms_of(body)
-    return rooms if DEFAULT_ROOM in rooms else (DEFAULT_ROOM, *rooms)
-
-
-def resolve_room(body: str, room: str) -> str | None:
-    """The body's name for ``room`` (``default``: its default room), or None if it has none."""
-    if room == DEFAULT_ROOM:
-        return "open" if body == "grid" else "default"
-    return room if room in rooms_of(body) else None
-
-
-def job_config(base: dict[str, Any], body: str, room: str, seed: int,
+def job_config(base: dict[str, Any], kind: BodyKind, spec: str, room: str, seed: int,
                ticks: int) -> dict[str, Any]:
-    """``base`` for one episode: body, room, seed and ticks set, video and recording off."""
+    """``base`` for one episode: body, room, seed and ticks set, video and recording off.
+
+    Args:
+        kind, spec: the body and how it was named (a registered name or a plug-in's).
+        room: one of the body's rooms.
+    """
     cfg = copy.deepcopy(base)
-    cfg.update(body=body, seed=seed, ticks=ticks)
-    if body == "grid":
-        cfg["grid"]["layout"] = room
-    else:
-        cfg["mujoco"]["room"] = room
+    cfg.update(body=spec, seed=seed, ticks=ticks)
+    cfg.setdefault(kind.name, kind.defaults())
+    cfg[kind.name][kind.room_field] = room
     cfg["record"].update(video=False, rerun=False, rerun_images=False)
     return cfg
 
 
 def make_jobs(base: dict[str, Any], bodies: Sequence[str], rooms: Sequence[str],
               seeds: Sequence[int], ticks: int) -> list[Job]:
-    """Every (body, room, seed), bodies outermost; ``rooms`` apply to the bodies that have them."""
+    """Every (body, room, seed), bodies outermost; ``rooms`` apply to the bodies that have them.
+
+    Args:
+        bodies: registered names or plug-ins (``module:attr``, ``path/to/file.py:attr``).
+    """
     jobs: list[Job] = []
-    for body in bodies:
-        names = [r for r in (resolve_room(body, room) for room in rooms) if r is not None]
+    specs = list(dict.fromkeys(registry.canonical(b) for b in bodies))
+    for spec, kind in zip(specs, registry.get_all(specs), strict=True):
+        names = [r for r in (kind.resolve_room(room) for room in rooms) if r is not None]
         for room in dict.fromkeys(names):
             for seed in seeds:
-                cfg = job_config(base, body, room, seed, ticks)
-                jobs.append(Job(len(jobs), body, room, seed, cfg))
+                cfg = job_config(base, kind, spec, room, seed, ticks)
+                jobs.append(Job(len(jobs), kind.name, room, seed, cfg))
     return jobs
 
 

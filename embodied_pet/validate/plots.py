@@ -14,7 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from embodied_pet.record.colours import hex_colour
+from embodied_pet.colours import hex_colour
 
 DPI = 90
 

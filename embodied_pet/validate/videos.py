@@ -18,9 +18,9 @@ FRAMES = 600
 
 
 def _render(cfg: dict[str, Any], out: str) -> None:
-    from embodied_pet import gl, runner
+    from embodied_pet import config, gl, runner
 
-    if cfg["body"] == "mujoco":
+    if config.body_kind(cfg).gl:
         gl.select(cfg["record"]["gl"], probe=True)
     runner.run(cfg, out, recorders=runner.recorders_for(cfg))
 

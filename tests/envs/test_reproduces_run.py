@@ -11,9 +11,9 @@ import gymnasium
 import pytest
 
 from embodied_pet import suite
-from embodied_pet.envs import EpisodeRecorder, StructuralPolicy
+from embodied_pet.envs import EpisodeLog, StructuralPolicy
 from embodied_pet.envs.episode import play
-from embodied_pet.record.episode import EpisodeTable
+from embodied_pet.runner.table import EpisodeTable
 
 TICKS = 300
 SEED = 1
@@ -51,7 +51,7 @@ def dm_episode(body: str):
     env = suite.load(body=body, seed=SEED, ticks=TICKS)
     policy = StructuralPolicy()
     timestep = env.reset()
-    recorder = EpisodeRecorder(env.task, policy)
+    recorder = EpisodeLog(env.task, policy)
     while not timestep.last():
         timestep = env.step(policy(timestep.observation))
         recorder.record()

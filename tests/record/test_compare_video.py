@@ -6,8 +6,8 @@ import imageio_ffmpeg
 import pytest
 
 from embodied_pet import config, runner
-from embodied_pet.record.compare import compare
 from embodied_pet.record.video_recorder import hud_state
+from embodied_pet.runner.pair import compare
 
 
 @pytest.fixture(scope="module")

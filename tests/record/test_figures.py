@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from embodied_pet.record.figures import changes, envelope
+from embodied_pet.runner.figures import changes, envelope
 
 
 def test_a_long_need_line_keeps_its_shape_in_few_points():

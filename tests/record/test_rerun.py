@@ -22,7 +22,7 @@ import pytest
 from embodied_pet import config, runner
 from embodied_pet.record.explain import event_text
 from embodied_pet.record.rerun_log import RerunRecorder, recording_id
-from embodied_pet.record.run_folder import RunFolder
+from embodied_pet.runner.folder import RunFolder
 
 RERUN = shutil.which("rerun") or str(Path(sys.executable).parent / "rerun")
 CLI_ENV = {**os.environ, "CI": "1"}  # the CLI skips its first-use analytics notice on CI

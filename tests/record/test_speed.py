@@ -12,8 +12,8 @@ import pytest
 
 from embodied_pet import config, runner
 from embodied_pet.bodies.grid.body import GridBody
+from embodied_pet.bodies.grid.view import GridFrames
 from embodied_pet.record.frame_clock import FrameClock
-from embodied_pet.record.frames import GridFrames
 from embodied_pet.record.video_recorder import VideoRecorder
 
 PET_LENGTH = 0.245  # m (models/README.md)
@@ -72,7 +72,7 @@ def test_the_grid_pet_is_drawn_part_of_the_way_along_its_move():
     body.cell = (src[0] + 1, src[1])  # it moved one cell east in the last tick
 
     def centre(part: float) -> float:
-        img = frames.render([], came_from=src, part=part).astype(int)
+        img = frames.render([(*src, "moving"), (*body.cell, "moving")], part=part).astype(int)
         dark = np.all(np.abs(img - (40, 40, 40)) < 3, axis=2)  # the pet's body colour
         return float(np.nonzero(dark)[1].mean())
 

@@ -94,7 +94,6 @@ def test_a_size_not_a_multiple_of_16_is_rejected(size: tuple[int, int], tmp_path
 @pytest.mark.parametrize("options, names", [
     ({"every": 0}, ["0", ">= 1"]),
     ({"fps": 0}, ["0", "> 0"]),
-    ({"camera": "top"}, ["'top'", "overview", "chase", "follow"]),
     ({"quality": "ultra"}, ["'ultra'", "fast", "balanced", "high"]),
 ])
 def test_bad_recorder_options_name_the_value_and_the_allowed_ones(options: dict,
@@ -214,14 +213,14 @@ def mujoco_physics():
 
 
 def test_mujoco_frames_reject_an_unknown_camera_listing_the_model_cameras(mujoco_physics) -> None:
-    from embodied_pet.record.frames import MujocoFrames
+    from embodied_pet.bodies.mujoco.view import MujocoFrames
 
     with pytest.raises(ValueError, match="'overview', 'chase', 'follow'.*'top'"):
         MujocoFrames(mujoco_physics, SIZE, camera="top")
 
 
 def test_mujoco_frames_reject_a_size_beyond_the_offscreen_buffer(mujoco_physics) -> None:
-    from embodied_pet.record.frames import MujocoFrames
+    from embodied_pet.bodies.mujoco.view import MujocoFrames
 
     with pytest.raises(ValueError, match="2560x1440.*1920x1080"):
         MujocoFrames(mujoco_physics, (2560, 1440))
@@ -230,7 +229,7 @@ def test_mujoco_frames_reject_a_size_beyond_the_offscreen_buffer(mujoco_physics)
 def test_mujoco_frames_need_a_headless_backend(mujoco_physics,
                                                monkeypatch: pytest.MonkeyPatch) -> None:
     from embodied_pet import gl
-    from embodied_pet.record.frames import MujocoFrames
+    from embodied_pet.bodies.mujoco.view import MujocoFrames
 
     monkeypatch.setattr(gl, "imported_backend", lambda: "glfw")
     with pytest.raises(gl.GLBackendError, match="'glfw'.*gl.select\\(\\) before importing mujoco"):
@@ -239,8 +238,8 @@ def test_mujoco_frames_need_a_headless_backend(mujoco_physics,
 
 def test_grid_frames_draw_the_pet_food_walls_and_toy_where_the_body_has_them() -> None:
     from embodied_pet.bodies.grid.body import GridBody
+    from embodied_pet.bodies.grid.view import ACTIVITY_COLOURS, FOOD_CELL, PLAY, WALL, GridFrames
     from embodied_pet.bodies.grid.world import wall_layout
-    from embodied_pet.record.frames import ACTIVITY_COLOURS, FOOD_CELL, PLAY, WALL, GridFrames
 
     body = GridBody(wall_layout())
     body.activity = "eating"

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from functools import partial
 from typing import Any
 
+from embodied_pet.bodies.contract import FigureGeometry, Folder, Reporter, Violation
 from embodied_pet.bodies.grid.world import Cell, GridLayout, GridWorld
 from embodied_pet.core.needs import Need
 from embodied_pet.core.outcomes import Amplitude, Result, Vector, change_of
@@ -55,6 +56,10 @@ class GridBody:
 
     time_step = 1.0
     need_names = ("hunger", "play")
+    extra_columns: tuple[str, ...] = ()
+    report: Reporter | None = None  # the grid has no events of its own
+    physics = None  # no engine
+    violations: tuple[Violation, ...] = ()  # nothing can go wrong in a grid
 
     def __init__(self, layout: GridLayout | None = None, rates: GridRates | None = None,
                  seed: int = 0) -> None:
@@ -124,8 +129,6 @@ class GridBody:
         """Whether a food cell is among the agent's 8 neighbours."""
         return self.cell in self.world.food_adjacent
 
-    extra_columns: tuple[str, ...] = ()
-
     def extras(self) -> tuple[()]:
         """Body-specific episode columns (none on the grid)."""
         return ()
@@ -137,16 +140,26 @@ class GridBody:
                 "walls": [list(c) for c in lay.walls], "toy_start": list(lay.toy_start),
                 "agent_start": list(lay.agent_start), "smell_decay": lay.smell_decay}
 
-    def figure_geometry(self) -> dict[str, Any]:
+    def figure_geometry(self) -> FigureGeometry:
         """Food positions, room extent, cell size and wall rectangles for the figures."""
         lay = self.layout
-        return {"food": [tuple(map(float, c)) for c in lay.food],
+        return {"food": [(float(c[0]), float(c[1])) for c in lay.food],
                 "extent": (-0.5, lay.width - 0.5, -0.5, lay.height - 0.5), "cell": 1.0,
                 "walls": [(x - 0.5, y - 0.5, 1.0, 1.0) for x, y in lay.walls]}
 
     def pose(self) -> tuple[float, float, float, float]:
         """(x, y, heading_x, heading_y) of the agent."""
         return float(self.cell[0]), float(self.cell[1]), float(self.heading[0]), float(self.heading[1])
+
+    def watch_periods(self, watcher: Callable[[], None] | None) -> bool:
+        """A grid tick is one move, with no periods inside it."""
+        return False
+
+    def write_artifacts(self, folder: Folder) -> None:
+        """Nothing of its own: the room is in config.json."""
+
+    def close(self) -> None:
+        """Nothing to free."""
 
     # -- internals --------------------------------------------------------------------------
     def _initiate(self, axis: Cell) -> None:

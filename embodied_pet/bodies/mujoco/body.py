@@ -34,6 +34,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from embodied_pet.bodies.contract import FigureGeometry, Folder, Reporter
 from embodied_pet.bodies.mujoco import odor, watchdog
 from embodied_pet.bodies.mujoco.battery import Battery
 from embodied_pet.bodies.mujoco.controller import Drive, heading_of
@@ -120,7 +121,7 @@ class MujocoBody:
         self._command = [0, 0]
         self._results = {sym: _RESULTS[1] for sym in AXES}
         self.odor_noise = s.odor_noise  # the sensor noise now (a fault may raise it for a while)
-        self.report: Callable[[str, dict[str, Any]], None] | None = None  # trace events
+        self.report: Reporter | None = None  # trace events
         self._faults = Faults(self, s.faults)
         self.violations: list[watchdog.Violation] = []  # the watchdogs failing after this tick
         self._sense()
@@ -163,10 +164,11 @@ class MujocoBody:
         """Simulated seconds per tick."""
         return self.settings.tick_seconds
 
-    def watch_periods(self, watcher: Callable[[], None] | None) -> None:
+    def watch_periods(self, watcher: Callable[[], None] | None) -> bool:
         """Call ``watcher`` after every control period inside a tick (frames at their true
         simulated times); None stops."""
         self.drive.on_period = watcher
+        return True
 
     def tick(self) -> None:
         """Drive for one tick, then charge, play, update needs and the sensory memory."""
@@ -252,16 +254,20 @@ class MujocoBody:
                 "timestep": float(self._m.opt.timestep), "mujoco": mujoco.__version__,
                 "settings": self.settings.to_dict()}
 
-    def figure_geometry(self) -> dict[str, Any]:
+    def figure_geometry(self) -> FigureGeometry:
         hx, hy = self.spec.size[0] / 2, self.spec.size[1] / 2
         walls = [(o.center[0] - o.half_size[0], o.center[1] - o.half_size[1],
                   2 * o.half_size[0], 2 * o.half_size[1]) for o in self.spec.obstacles]
-        return {"food": [tuple(p) for p in self.spec.docks], "extent": (-hx, hx, -hy, hy),
+        return {"food": [(p[0], p[1]) for p in self.spec.docks], "extent": (-hx, hx, -hy, hy),
                 "cell": 0.25, "walls": walls}
 
-    def write_artifacts(self, folder: Any) -> None:
+    def write_artifacts(self, folder: Folder) -> None:
         """model.xml: the exact MJCF this run simulated."""
         folder.write_text("model.xml", self.mjcf_model.to_xml_string())
+
+    def close(self) -> None:
+        """Free the GL contexts of the physics (made by a caller's ``physics.render()``)."""
+        self.physics.free()
 
     # -- internals --------------------------------------------------------------------------
     def _initiate(self, axis: tuple[int, int]) -> None:

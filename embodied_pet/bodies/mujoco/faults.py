@@ -26,19 +26,6 @@ SLIP, SLIP_TICKS = 0.05, 40
 PIN = 1e3  # N s/m (N m s/rad): the stuck ball's joint damping (the pet pushes with <= 2 N)
 
 
-def parse(text: str) -> tuple[str, int]:
-    """(name, tick) from ``NAME@TICK``.
-
-    Raises:
-        ValueError: an unknown name or a bad tick, naming the valid faults.
-    """
-    name, _, tick = str(text).partition("@")
-    if name not in FAULTS or not (tick.isascii() and tick.isdigit()):
-        raise ValueError(f"--fault must be NAME@TICK with NAME one of {list(FAULTS)} and TICK "
-                         f"an integer >= 0, e.g. push@100; got {text!r}")
-    return name, int(tick)
-
-
 class Faults:
     """The faults of an episode, applied to a MujocoBody at their ticks.
 

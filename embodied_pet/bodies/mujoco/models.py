@@ -1,6 +1,6 @@
 """Where the pet's MJCF models live, and room variants composed from them with dm_control.mjcf.
 
-The XML files (`pet.xml`, `room.xml`, `scene.xml`) ship as package data in `embodied_pet/models`.
+The XML files (`pet.xml`, `room.xml`, `scene.xml`) ship as package data in `embodied_pet/bodies/mujoco/models`.
 `build_scene` loads `scene.xml` and adapts the room to a `RoomSpec`: room size (floor and walls),
 food docks, interior obstacles, the ball, the pet's start pose and the overview camera.
 """
@@ -40,7 +40,8 @@ OVERVIEW_ELEVATION = math.radians(55.0)
 def model_dir() -> Path:
     """Returns the folder that holds pet.xml, room.xml and scene.xml.
 
-    Looks in `$EMBODIED_PET_MODELS` (if set), then in the installed package's `models` folder.
+    Looks in `$EMBODIED_PET_MODELS` (if set), then in this package's `models` folder (the
+    checkout's top-level ``models`` links to it).
 
     Raises:
         FileNotFoundError: if no candidate folder holds scene.xml; the message names every path
@@ -54,10 +55,11 @@ def model_dir() -> Path:
                                     f"point it at a folder with pet.xml, room.xml, scene.xml or unset it")
         return chosen
     try:
-        candidates.append(Path(str(importlib.resources.files("embodied_pet") / "models")))
+        candidates.append(Path(str(importlib.resources.files("embodied_pet.bodies.mujoco")
+                                   / "models")))
     except (ModuleNotFoundError, TypeError):  # pragma: no cover - only for broken installs
         pass
-    candidates.append(Path(__file__).resolve().parents[2] / "models")
+    candidates.append(Path(__file__).resolve().parent / "models")
     for folder in candidates:
         if (folder / "scene.xml").is_file():
             return folder

@@ -11,8 +11,9 @@ with a :class:`~embodied_pet.errors.SimulationError` naming the tick and the sim
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Any
+
+from embodied_pet.bodies.contract import Violation
 
 UPRIGHT_MIN = 0.5
 """The chassis axis's world z below which the pet has tipped over (1: upright, 0: on its side)."""
@@ -21,28 +22,6 @@ ROOM_SLACK = 0.02
 ROOM_TOP = 1.0
 """m above the floor: nothing in the room jumps higher."""
 WATCHDOGS = ("stop", "report")
-
-
-@dataclass(frozen=True)
-class Violation:
-    """A failed check.
-
-    Attributes:
-        check: ``warning``, ``non_finite``, ``speed``, ``left_room``, ``tipped_over``,
-            ``battery_empty``.
-        what: the body concerned (``pet``, ``ball``) or ``physics``.
-        value: the measured value (a speed, the upright value, the charge...).
-        message: the one-line explanation, with the tick and the simulated time.
-        fatal: the run cannot go on, whatever the policy.
-        stops: it stops the run under the ``stop`` policy.
-    """
-
-    check: str
-    what: str
-    value: float
-    message: str
-    fatal: bool = False
-    stops: bool = True
 
 
 def inspect(body: Any) -> list[Violation]:

@@ -62,11 +62,11 @@ def test_model_dir_names_every_path_tried(monkeypatch: pytest.MonkeyPatch,
                                           tmp_path: Path) -> None:
     monkeypatch.delenv(models.MODELS_ENV, raising=False)
     monkeypatch.setattr(models.importlib.resources, "files", lambda _: tmp_path / "pkg")
-    monkeypatch.setattr(models, "__file__", str(tmp_path / "a" / "b" / "models.py"))
+    monkeypatch.setattr(models, "__file__", str(tmp_path / "a" / "models.py"))
     with pytest.raises(FileNotFoundError) as error:
         model_dir()
     assert str(tmp_path / "pkg" / "models" / "scene.xml") in str(error.value)
-    assert str(tmp_path / "models" / "scene.xml") in str(error.value)
+    assert str(tmp_path / "a" / "models" / "scene.xml") in str(error.value)
 
 
 def test_a_models_variable_naming_a_folder_without_models_is_an_error(

@@ -16,7 +16,7 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-from embodied_pet.record.colours import hex_colour
+from embodied_pet.colours import hex_colour
 
 PAPER_PROCESSES = (("hunger", "hunger", "eating"), ("play", "play", "playing"))
 """(process, need, consummatory activity) of the paper's pet, the default of both figures."""

@@ -1,0 +1,112 @@
+"""A kind of body, as it registers: its maker, settings type, rooms and view, in one record.
+
+A body written outside the package is a :class:`BodyKind` too, found with
+``--body module:attr`` or ``--body path/to/file.py:attr`` (``attr`` defaults to ``BODY``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+from embodied_pet.bodies.contract import Body, BodyView
+from embodied_pet.errors import ConfigError
+
+DEFAULT_ROOM = "default"
+"""Names every body's default room (the grid's ``open`` layout, the MuJoCo ``default`` room)."""
+
+
+class Settings(Protocol):
+    """A body's settings: plain data with the defaults as field defaults, validated when built.
+
+    The type also has ``from_dict(section) -> Settings``, which raises ConfigError for an
+    unknown field or a bad value, naming it.
+    """
+
+    @property
+    def tick_seconds(self) -> float:
+        """Simulated seconds per tick."""
+        ...
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-able fields, as ``from_dict`` reads them (a run's ``config.json``)."""
+        ...
+
+
+@dataclass(frozen=True)
+class BodyKind:
+    """One kind of body.
+
+    Attributes:
+        name: the body's name (``--body``) and the name of its section of the run
+            configuration (its settings' fields).
+        make: ``make(settings, seed)`` builds a body.
+        settings: the settings type: ``settings()`` gives the defaults and
+            ``settings.from_dict(section)`` the validated settings of a config section.
+        rooms: the rooms it can run in; ``default_room`` is used when none is named.
+        room_field: the settings field that names the room.
+        view: ``view(body)`` draws a body (video, env frames, rerun); None: no video or
+            recording of its own.
+        cameras: camera names ``--camera`` may choose (empty: it draws itself, no cameras).
+        gl: its view renders with OpenGL (an off-screen GL backend is chosen first).
+        check: ``check(settings, ticks)`` refuses a run the settings cannot have (a fault
+            after the last tick), raising ConfigError.
+        faults: the faults ``--fault NAME@TICK`` may inject; the settings then have a
+            ``faults`` field of [name, tick] pairs.
+        summary: one line on what it is (``--help``, the README's table of bodies).
+    """
+
+    name: str
+    make: Callable[[Any, int], Body]
+    settings: Any
+    rooms: tuple[str, ...]
+    default_room: str
+    room_field: str = "room"
+    view: Callable[[Body], BodyView] | None = None
+    cameras: tuple[str, ...] = ()
+    gl: bool = False
+    check: Callable[[Any, int], None] | None = None
+    faults: tuple[str, ...] = ()
+    summary: str = ""
+
+    def __post_init__(self) -> None:
+        if not self.name.isidentifier():
+            raise ValueError(f"a body's name must be an identifier (it names its config "
+                             f"section), got {self.name!r}")
+        if self.default_room not in self.rooms:
+            raise ValueError(f"body {self.name!r}: default_room {self.default_room!r} is not one "
+                             f"of its rooms {list(self.rooms)}")
+
+    def defaults(self) -> dict[str, Any]:
+        """The default fields of its config section."""
+        return dict(self.settings().to_dict())
+
+    def parse(self, section: Mapping[str, Any]) -> Settings:
+        """The validated settings of a config section.
+
+        Raises:
+            ConfigError: an unknown field or a bad value, naming it.
+        """
+        if not isinstance(section, Mapping):
+            raise ConfigError(f"config field {self.name!r} must be an object, got {section!r}")
+        try:
+            return self.settings.from_dict(dict(section))  # type: ignore[no-any-return]
+        except ConfigError:
+            raise
+        except (TypeError, ValueError) as exc:
+            raise ConfigError(f"{self.name}: {exc}") from None
+
+    def room_choices(self) -> tuple[str, ...]:
+        """The names its room may be given by: ``default`` and its rooms, each once."""
+        return self.rooms if DEFAULT_ROOM in self.rooms else (DEFAULT_ROOM, *self.rooms)
+
+    def resolve_room(self, room: str) -> str | None:
+        """Its name for ``room`` (``default``: its default room), or None if it has none."""
+        if room == DEFAULT_ROOM:
+            return self.default_room
+        return room if room in self.rooms else None
+
+    def build(self, section: Mapping[str, Any], seed: int) -> Body:
+        """A body from a config section and a seed."""
+        return self.make(self.parse(section), seed)

@@ -1,0 +1,94 @@
+"""Finds plug-ins by name: ``module:attr`` (a dotted import path) or ``path/to/file.py:attr``.
+
+Step libraries (``--library``) and bodies (``--body``) are both found this way. A plug-in is
+loaded once per name and process, so every episode of a sweep runs the very same objects.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import importlib.util
+import sys
+from pathlib import Path
+from typing import TypeVar
+
+from embodied_pet.errors import ConfigError
+
+T = TypeVar("T")
+
+_LOADED: dict[tuple[str, str], object] = {}
+
+
+def is_file_spec(where: str) -> bool:
+    """Whether the module part of a plug-in name is a file path (not a dotted import path)."""
+    return where.endswith(".py") or "/" in where or "\\" in where
+
+
+def split(name: str, default_attr: str) -> tuple[str, str]:
+    """(module or file, attribute) of ``name``; the attribute defaults to ``default_attr``."""
+    where, _, attr = name.rpartition(":") if ":" in name else (name, ":", default_attr)
+    return where, attr or default_attr
+
+
+def load(name: str, what: str, kind: type[T], default_attr: str) -> T:
+    """The object of type ``kind`` that ``name`` points to.
+
+    Args:
+        name: ``module:attr`` or ``path/to/file.py:attr`` (``attr`` defaults to ``default_attr``).
+        what: the plug-in's role in messages (``library``, ``body``).
+        kind: the type the object must have.
+
+    Raises:
+        ConfigError: the module or file cannot be imported, has no such attribute, or the
+            attribute is not a ``kind``; the message names ``name`` and what to fix.
+    """
+    if not isinstance(name, str) or not name.strip():
+        raise ConfigError(f"{what} must be 'module:attr' or 'path/to/file.py:attr', got {name!r}")
+    cached = _LOADED.get((what, name))
+    if cached is not None:
+        return cached  # type: ignore[return-value]
+    where, attr = split(name, default_attr)
+    module = _import(where, name, what)
+    found = getattr(module, attr, None)
+    label = f"{kind.__module__}.{kind.__qualname__}"
+    if found is None:
+        named = sorted(k for k, v in vars(module).items() if isinstance(v, kind))
+        raise ConfigError(f"{what} {name!r}: {where} has no attribute {attr!r}"
+                          + (f"; its {kind.__name__} objects: {named}" if named else
+                             f"; it defines no {kind.__name__}"))
+    if not isinstance(found, kind):
+        raise ConfigError(f"{what} {name!r} is a {type(found).__name__}, not a {kind.__name__} "
+                          f"({label})")
+    _LOADED[(what, name)] = found
+    return found
+
+
+def _import(where: str, name: str, what: str) -> object:
+    if is_file_spec(where):
+        path = Path(where).expanduser().resolve()
+        if not path.is_file():
+            raise ConfigError(f"{what} {name!r}: the file {str(path)!r} does not exist")
+        key = f"embodied_pet_{what}_" + hashlib.sha1(str(path).encode()).hexdigest()[:12]
+        module = sys.modules.get(key)
+        if module is None:
+            spec = importlib.util.spec_from_file_location(key, path)
+            if spec is None or spec.loader is None:
+                raise ConfigError(f"{what} {name!r}: {str(path)!r} is not a Python file")
+            module = importlib.util.module_from_spec(spec)
+            sys.modules[key] = module
+            try:
+                spec.loader.exec_module(module)
+            except Exception as exc:  # noqa: BLE001 - a user's plug-in may raise anything
+                del sys.modules[key]
+                raise ConfigError(f"{what} {name!r}: importing {str(path)!r} failed: "
+                                  f"{type(exc).__name__}: {exc}") from None
+        return module
+    try:
+        return importlib.import_module(where)
+    except ModuleNotFoundError as exc:
+        raise ConfigError(f"{what} {name!r}: no module named {exc.name!r} (give 'module:attr' "
+                          "with the module importable, or 'path/to/file.py:attr')") from None
+    except Exception as exc:  # noqa: BLE001 - a user's plug-in may raise anything
+        raise ConfigError(f"{what} {name!r}: importing {where!r} failed: "
+                          f"{type(exc).__name__}: {exc}") from None

@@ -1,0 +1,172 @@
+"""The same step library on two bodies, side by side in one video, time-aligned by tick.
+
+``embodied-pet compare`` steps an episode of the same library and seed on each body together,
+tick for tick, and writes ``compare.mp4``: the first body's panel on the left (the grid pet by
+default), the second's on the right (the MuJoCo pet), each with its overlay (needs, process, the
+process's steps with the running ones bright, why). When both bodies run the same process the
+two step rows list the same steps: a viewer sees the very same step objects take turns on both
+bodies. Each body's episode files go to a folder named after the body, beside the video.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from embodied_pet import config as config_mod
+from embodied_pet.bodies import registry
+from embodied_pet.errors import ConfigError
+from embodied_pet.record.explain import HOLD_SECONDS
+from embodied_pet.record.frame_clock import FrameClock
+from embodied_pet.record.hud import HudState, draw_hud
+from embodied_pet.record.video import VideoWriter
+from embodied_pet.record.video_recorder import POSTER_NAME, Panel, write_png
+from embodied_pet.runner.episode import Episode, build, step
+from embodied_pet.runner.folder import RunFolder
+from embodied_pet.runner.runs import write_artifacts
+
+VIDEO_NAME = "compare.mp4"
+
+
+class _Subfolder:
+    """A folder inside a run folder, for the files of one body's episode."""
+
+    def __init__(self, folder: RunFolder, name: str) -> None:
+        self.folder, self.name = folder, name
+        Path(folder.file(name)).mkdir(parents=True, exist_ok=True)
+
+    def file(self, name: str) -> Path:
+        return self.folder.file(f"{self.name}/{name}")
+
+    def write_text(self, name: str, text: str) -> Path:
+        path = self.file(name)
+        path.write_text(text)
+        return path
+
+    def write_json(self, name: str, data: Any) -> Path:
+        return self.write_text(name, json.dumps(data, indent=2, sort_keys=True) + "\n")
+
+
+def body_configs(cfg: dict[str, Any], bodies: Sequence[str]) -> list[dict[str, Any]]:
+    """``cfg`` for each of two bodies (its section added where ``cfg`` has none), validated.
+
+    Raises:
+        ConfigError: not two bodies, two of one name, or a field the body refuses.
+    """
+    kinds = registry.get_all(bodies)
+    if len(kinds) != 2:
+        raise ConfigError(f"compare puts two bodies side by side, got {list(bodies)}: give "
+                          "two, e.g. grid,mujoco")
+    out = []
+    for spec, kind in zip(dict.fromkeys(bodies), kinds, strict=True):
+        bcfg = copy.deepcopy(cfg)
+        bcfg["body"] = spec
+        bcfg.setdefault(kind.name, kind.defaults())
+        if not kind.cameras:  # the camera is the other body's
+            bcfg["record"]["camera"] = None
+        out.append(config_mod.validate(bcfg))
+    return out
+
+
+def compare(cfg: dict[str, Any], out: str | Path, size: tuple[int, int] = (640, 480),
+            progress: Callable[[int], None] | None = None,
+            bodies: Sequence[str] = registry.DEFAULT_BODIES) -> Path:
+    """Run the configuration on two bodies and write the side-by-side video into ``out``.
+
+    Both episodes take tick ``t`` before a frame of tick ``t`` is drawn. The video's clock runs
+    on the time of the body with control periods (the MuJoCo pet; else the second body): with a
+    playback speed the frames fall inside its ticks, at its control periods, and the other body
+    is drawn the same part of the way along its move, so the panels stay aligned by tick.
+
+    Args:
+        cfg: a validated configuration (its ``body`` is ignored; ``record`` gives the fps, the
+            speed or the ticks per frame, the stretch of ticks, the camera, quality).
+        out: the folder to write (atomically, like a run folder).
+        size: (width, height) of each panel; the video is twice as wide.
+        progress: called with the ticks done after each tick.
+        bodies: the two bodies, left and right: registered names or plug-ins.
+
+    Returns:
+        The folder written.
+
+    Raises:
+        ConfigError: not two bodies, or a body without a view.
+    """
+    configs = body_configs(cfg, bodies)
+    rec = cfg["record"]
+    stretch = tuple(rec["video_ticks"]) if rec["video_ticks"] else None
+    clock = FrameClock(rec["fps"], rec["video_every"], rec["speed"], stretch)  # type: ignore[arg-type]
+    with RunFolder(out) as folder:
+        sinks = []
+        episodes: list[tuple[Episode, _Subfolder]] = []
+        panels: list[Panel] = []
+        writer = None
+        try:
+            for bcfg in configs:
+                sub = _Subfolder(folder, config_mod.body_kind(bcfg).name)
+                table = open(sub.file("episode.csv"), "w", newline="")  # noqa: SIM115
+                trace = open(sub.file("trace.jsonl"), "w")  # noqa: SIM115
+                sinks += [table, trace]
+                episodes.append((build(bcfg, table_sink=table, trace_sink=trace), sub))
+            timed = [ep for ep, _ in episodes if ep.body.watch_periods(None)]
+            clocked = (timed or [ep for ep, _ in episodes])[-1]  # whose time the clock runs on
+            length = clocked.body.tick_seconds
+            hold = HOLD_SECONDS * clock.ticks_per_video_second(length)
+            panels = [Panel(ep, size, config_mod.camera(ep.config), rec["quality"],
+                            hold_ticks=hold, chain=True) for ep, _ in episodes]
+            writer = VideoWriter(folder.file(VIDEO_NAME), (2 * size[0], size[1]), rec["fps"])
+            poster = (clock.frames(cfg["ticks"], length) // 2, Path(folder.file(POSTER_NAME)))
+            start = [clocked.body.time]
+
+            def draw(tick: int, parts: list[float]) -> None:
+                for part in parts:
+                    (left, hud_l), (right, hud_r) = (p.picture(tick, part) for p in panels)
+                    save = writer.frames == poster[0]  # type: ignore[union-attr]
+
+                    def finish(image: np.ndarray, a: HudState | None = hud_l,
+                               b: HudState | None = hud_r, save: bool = save) -> None:
+                        # in the encoder thread
+                        if a is not None:
+                            draw_hud(image[:, :size[0]], a)
+                        if b is not None:
+                            draw_hud(image[:, size[0]:], b)
+                        if save:
+                            write_png(image, poster[1])
+
+                    writer.write(np.hstack([left, right]), finish)  # type: ignore[union-attr]
+
+            if clock.speed is not None:
+                clocked.body.watch_periods(lambda: draw(
+                    clocked.agent.tick_count,
+                    clock.due(clocked.agent.tick_count, start[0], clocked.body.time, length)))
+            for t in range(cfg["ticks"]):
+                for ep, _ in episodes:
+                    step(ep)
+                if clock.speed is None:
+                    draw(t, clock.due(t, start[0], clocked.body.time, length))
+                start[0] = clocked.body.time
+                if progress is not None:
+                    progress(t + 1)
+            clocked.body.watch_periods(None)
+            for ep, _ in episodes:
+                ep.agent.close()
+            writer.close()
+            for s in sinks:
+                s.close()
+            for ep, sub in episodes:
+                write_artifacts(ep, sub)
+        except BaseException:
+            if writer is not None:
+                writer.abort()
+            raise
+        finally:
+            for panel in panels:
+                panel.close()
+            for s in sinks:
+                s.close()
+    return folder.path
