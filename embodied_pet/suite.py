@@ -3,7 +3,7 @@
 ::
 
     from embodied_pet import suite
-    env = suite.load(body="mujoco", task="forage", seed=0)
+    env = suite.load(task="forage", seed=0)  # the MuJoCo pet; body= names another
     timestep = env.reset()
 """
 

@@ -21,7 +21,8 @@ import time
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: headless
 
-from embodied_pet.envs.compare import compare, on_thresholds, table
+from embodied_pet.config import body_kind as config_body_kind
+from embodied_pet.envs.policy_table import on_thresholds, play_policies, table
 from embodied_pet.envs.task import task_config
 from embodied_pet.errors import ConfigError
 from embodied_pet.validate import parse_seeds
@@ -41,14 +42,15 @@ def main() -> int:
         seeds = parse_seeds(args.seeds)
         cfg = task_config(args.config, body=args.body, room=args.room, ticks=args.ticks)
         start = time.perf_counter()
-        episodes = compare(["structural", "random", *args.policy], args.body, seeds, args.ticks,
+        episodes = play_policies(["structural", "random", *args.policy], args.body, seeds, args.ticks,
                            room=args.room, config=args.config)
     except ConfigError as exc:
         print(f"compare_policies: error: {exc}", file=sys.stderr)
         return 2
     thresholds = on_thresholds(cfg)
-    room = cfg["grid"]["layout"] if args.body == "grid" else cfg["mujoco"]["room"]
-    print(f"{args.body} pet, room {room}, seeds {args.seeds}, up to {args.ticks} ticks "
+    kind = config_body_kind(cfg)
+    room = cfg[kind.name][kind.room_field]
+    print(f"{kind.name} pet, room {room}, seeds {args.seeds}, up to {args.ticks} ticks "
           f"({time.perf_counter() - start:.0f} s)")
     print(table(episodes, thresholds))
     return 0

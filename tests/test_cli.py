@@ -10,12 +10,10 @@ import pytest
 from embodied_pet import runner
 from embodied_pet.config import defaults, validate
 
-
-def cli(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "embodied_pet.cli", *args], capture_output=True,
-                          text=True, cwd=cwd, check=False)
+from helpers import cli
 
 
+@pytest.mark.slow
 def test_a_grid_run_writes_every_artifact(tmp_path):
     out = tmp_path / "run"
     res = cli("run", "--body", "grid", "--ticks", "300", "--seed", "0", "--out", str(out), "--quiet",
@@ -99,6 +97,7 @@ def test_a_folder_that_holds_no_run_is_never_replaced(tmp_path):
     assert keep.read_text() == "mine" and [p.name for p in tmp_path.iterdir()] == ["keep.txt"]
 
 
+@pytest.mark.slow
 def test_a_runs_config_json_reruns_the_same_episode(tmp_path):
     first = tmp_path / "a"
     assert cli("run", "--body", "grid", "--ticks", "50", "--seed", "3", "--out", str(first),
@@ -140,6 +139,7 @@ def test_a_failing_run_leaves_no_run_folder_behind(tmp_path):
     assert rec.aborted
 
 
+@pytest.mark.slow
 def test_a_second_run_into_the_same_folder_replaces_the_first_whole(tmp_path):
     out = tmp_path / "run"
     first = cli("run", "--body", "grid", "--ticks", "30", "--out", str(out), "--quiet", "--no-rerun")

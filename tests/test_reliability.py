@@ -19,19 +19,10 @@ from embodied_pet import config, runner
 from embodied_pet.errors import EXIT_BAD_INPUT, EXIT_UNEXPECTED
 from embodied_pet.runner import runs
 
+from helpers import cli, one_line
+
 LIBS = Path(__file__).parent / "validate" / "libs"
 MODELS = Path(__file__).parents[1] / "models"
-
-
-def cli(*args: str, env: dict | None = None, **kw) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "embodied_pet.cli", *args], capture_output=True,
-                          text=True, check=False, env={**os.environ, **(env or {})}, **kw)
-
-
-def one_line(res: subprocess.CompletedProcess) -> str:
-    lines = res.stderr.strip().splitlines()
-    assert len(lines) == 1 and "Traceback" not in res.stderr, res.stderr
-    return lines[0]
 
 
 def debris(parent: Path) -> list[str]:
@@ -97,6 +88,7 @@ def _file_size_limit(limit: int):
                                       (limit, resource.getrlimit(resource.RLIMIT_FSIZE)[1]))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("args", [
     # rerun's writer fails mid-run (recording.rrd passes the limit, episode.csv does not): rerun
     # once hung for good on closing, or left a truncated recording with exit 0
@@ -246,6 +238,7 @@ def _start_mujoco_run(out: Path) -> subprocess.Popen:
     return proc
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig,code", [(signal.SIGTERM, 143), (signal.SIGHUP, 129)])
 def test_sigterm_and_sighup_stop_the_run_ffmpeg_included_and_leave_nothing(tmp_path, sig, code,
                                                                            session_processes):
@@ -259,6 +252,7 @@ def test_sigterm_and_sighup_stop_the_run_ffmpeg_included_and_leave_nothing(tmp_p
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.slow
 def test_after_a_sigkill_the_next_run_removes_the_dead_runs_temporary_folder(tmp_path):
     proc = _start_mujoco_run(tmp_path / "run")
     os.killpg(proc.pid, signal.SIGKILL)
@@ -269,6 +263,7 @@ def test_after_a_sigkill_the_next_run_removes_the_dead_runs_temporary_folder(tmp
     assert debris(tmp_path) == [] and sorted(p.name for p in tmp_path.iterdir()) == ["other"]
 
 
+@pytest.mark.slow
 def test_a_second_run_into_a_folder_a_live_run_holds_is_refused(tmp_path):
     out = tmp_path / "run"
     proc = _start_mujoco_run(out)
@@ -281,6 +276,7 @@ def test_a_second_run_into_a_folder_a_live_run_holds_is_refused(tmp_path):
         proc.communicate(timeout=60)
 
 
+@pytest.mark.slow
 def test_default_run_folder_names_never_collide(tmp_path):
     procs = [subprocess.Popen([sys.executable, "-m", "embodied_pet.cli", *GRID, "--ticks", "5"],
                               cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
@@ -330,6 +326,7 @@ def test_the_trace_option_says_what_trace_jsonl_records(tmp_path, mode, kinds):
 
 # -- two episodes in one process ---------------------------------------------------------------
 
+@pytest.mark.slow
 def test_episodes_one_after_another_in_one_process(tmp_path):
     code = """
 import sys

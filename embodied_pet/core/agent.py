@@ -10,7 +10,7 @@ from embodied_pet.core.executor import Executor
 from embodied_pet.core.needs import DerivedNeed, DerivedNeeds
 from embodied_pet.core.primitives import Body
 from embodied_pet.core.process import Process
-from embodied_pet.core.trace import Event, Trace
+from embodied_pet.core.trace import Trace
 
 
 class Agent:
@@ -51,11 +51,6 @@ class Agent:
         self.path = ""
         self._running: str | None = None
         self._run: Generator[None, None, None] | None = None
-        trace.subscribe(self._log_adaptation)
-
-    def _log_adaptation(self, event: Event) -> None:
-        if event["kind"] == "adaptation" and event.get("process") in self.processes:
-            self.processes[event["process"]].adaptation_log.append(event)
 
     def need(self, name: str) -> float:
         """The current value of a need: a derived one, else the body's."""

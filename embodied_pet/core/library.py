@@ -40,7 +40,7 @@ class ProcessSpec:
     activity: str = ""
 
     def make(self) -> Process:
-        """A fresh process (its adaptation log empty) over the shared steps."""
+        """A fresh process over the shared steps."""
         return Process(self.name, self.need, self.path)
 
 
@@ -129,7 +129,7 @@ class StepLibrary:
         return tuple(n for n in self._needs if n not in derived)
 
     def make_processes(self) -> list[Process]:
-        """Fresh processes (empty adaptation logs) over the library's shared step objects."""
+        """Fresh processes over the library's shared step objects."""
         return [p.make() for p in self.processes]
 
     def steps(self) -> list[Step]:

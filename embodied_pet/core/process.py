@@ -2,20 +2,15 @@
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Generator, Sequence
 
 from embodied_pet.core.executor import Executor
 from embodied_pet.core.steps import Step
-from embodied_pet.core.trace import Event
-
-ADAPTATION_LOG = 1000
-"""How many recent adaptations a process keeps (the trace keeps them all)."""
 
 
 class Process:
-    """A process bound to one need, with its ordered process path and its adaptation log (the
-    most recent :data:`ADAPTATION_LOG` adaptations, so that memory stays flat).
+    """A process bound to one need, with its ordered process path. What it adapted is in the
+    trace: its ``adaptation`` events carry its name (``process``).
 
     The path advances only after the current step's goal is reached (Fig. 1). When a step fails
     upward to the process, the process adapts by re-planning: it restarts its path.
@@ -38,7 +33,6 @@ class Process:
         self.name = name
         self.need = need
         self.path = tuple(path)
-        self.adaptation_log: deque[Event] = deque(maxlen=ADAPTATION_LOG)
 
     def run(self, executor: Executor) -> Generator[None, None, None]:
         """Run the path tick by tick for as long as the arbiter keeps this process active."""

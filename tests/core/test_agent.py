@@ -125,20 +125,18 @@ def test_the_default_tolerance_is_thirty_degrees(body):
     assert Tolerance().heading_deg == 30.0
 
 
-def test_each_process_keeps_a_log_of_its_own_adaptations(body):
-    """Section II.B: the process accumulates what it adapted; the trace's adaptation events of a
-    process land in that process's adaptation log, in order, and in no other."""
+def test_each_process_s_adaptations_are_in_the_trace_under_its_name(body):
+    """Section II.B: the process accumulates what it adapted; the trace's adaptation events name
+    the process that adapted, in order, and no other."""
     body.motor_results["m_a"] = [Result(0)]
     agent = make_agent(body)
     body.values["hunger"] = 0.9
     for _ in range(3):
         agent.tick()
-    log = agent.processes["eat"].adaptation_log
     adaptations = agent.trace.of_kind("adaptation")
     assert len(adaptations) == 2  # the third movement's Result is read at the next tick
-    assert list(log) == adaptations
-    assert all(e["process"] == "eat" for e in log)
-    assert list(agent.processes["play"].adaptation_log) == []
+    assert [e["process"] for e in adaptations] == ["eat", "eat"]
+    assert [e["tick"] for e in adaptations] == sorted(e["tick"] for e in adaptations)
 
 
 def test_the_arbiter_sees_every_need_its_policies_name(body):

@@ -1,23 +1,14 @@
 """Step execution: goals, anticipations, matches, conflicts, adaptation and failing upward."""
 
-from embodied_pet.core.conditions import ANYTHING, ASSIGNED, Condition, Matches
+from embodied_pet.core.conditions import ANYTHING, Condition, Matches
 from embodied_pet.core.executor import Executor
 from embodied_pet.core.outcomes import Amplitude, Change, Result, Vector
 from embodied_pet.core.steps import Step
 from embodied_pet.core.trace import Trace
 
+from helpers import mover, turn_towards_target
+
 OK = Result(1)
-
-
-def mover(max_conflicts=0):
-    """A movement-like step: emerging goal on s_dir, one motor primitive."""
-    return Step("M", goal=Condition("s_dir", ASSIGNED), anticipations=(Condition("m_a", OK),),
-                max_conflicts=max_conflicts)
-
-
-def turn_towards_target(body, moved):
-    if moved and body.last_result["m_a"] == OK:
-        body.values["s_dir"] = body.values["s_vec"]
 
 
 def test_a_measured_goal_that_holds_completes_the_step_without_time(body, drive):

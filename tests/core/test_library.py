@@ -29,11 +29,10 @@ def test_the_default_library_is_the_papers_pet():
     assert sorted(lib.primitives) == [f"p{i}" for i in range(1, 10)]
 
 
-def test_fresh_processes_share_the_step_objects_but_not_their_logs():
+def test_fresh_processes_share_the_step_objects_but_are_new_processes():
     first, second = pet.LIBRARY.make_processes(), pet.LIBRARY.make_processes()
     assert first[0].path[0] is second[0].path[0] is pet.S0
-    first[0].adaptation_log.append({"kind": "adaptation"})
-    assert not second[0].adaptation_log
+    assert first[0] is not second[0] and first[1] is not second[1]
 
 
 def test_a_step_reading_an_undeclared_primitive_is_rejected_naming_it():

@@ -162,7 +162,3 @@ def test_a_process_lists_every_step_of_its_path_once_depth_first():
     assert [s.name for s in process.steps()] == ["P", "S", "Q"]
     assert process.name == "proc" and process.need == "need"
     assert repr(process) == "Process(proc: P -> Q)"
-
-
-def test_a_new_process_has_an_empty_adaptation_log():
-    assert list(Process("proc", "need", (approach(),)).adaptation_log) == []

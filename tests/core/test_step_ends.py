@@ -6,17 +6,15 @@ ticks-to-goal are computed from these events, so each rule is specified here wit
 
 from embodied_pet.core.agent import Agent
 from embodied_pet.core.arbiter import Arbiter, TriggerPolicy
-from embodied_pet.core.conditions import ANYTHING, ASSIGNED, Condition, Matches
+from embodied_pet.core.conditions import ANYTHING, Condition, Matches
 from embodied_pet.core.outcomes import Amplitude, Result
 from embodied_pet.core.process import Process
 from embodied_pet.core.steps import Step
 from embodied_pet.core.trace import Trace
 
+from helpers import mover
+
 OK = Result(1)
-
-
-def mover() -> Step:
-    return Step("M", goal=Condition("s_dir", ASSIGNED), anticipations=(Condition("m_a", OK),))
 
 
 def chase() -> Step:

@@ -9,11 +9,13 @@ import json
 import pytest
 
 from embodied_pet.core.arbiter import Arbiter, paper_policies
-from embodied_pet.core.conditions import ANYTHING, ASSIGNED, Condition, Matches
+from embodied_pet.core.conditions import ANYTHING, Condition, Matches
 from embodied_pet.core.executor import Executor
 from embodied_pet.core.outcomes import Amplitude, Change, Result, Vector
 from embodied_pet.core.steps import Step
 from embodied_pet.core.trace import EVENT_KINDS, Trace
+
+from helpers import mover, turn_towards_target
 
 OK = Result(1)
 STEP_FIELDS = {"process", "path", "step"}
@@ -23,17 +25,6 @@ def executor(body, trace, process="proc"):
     ex = Executor(body, trace)
     ex.start_process(process)
     return ex
-
-
-def mover(max_conflicts=0):
-    return Step("M", goal=Condition("s_dir", ASSIGNED), anticipations=(Condition("m_a", OK),),
-                max_conflicts=max_conflicts)
-
-
-def follow(body, moved):
-    """on_tick: a successful m_a turns the agent's heading s_dir to the target s_vec."""
-    if "m_a" in moved and body.last_result["m_a"] == OK:
-        body.values["s_dir"] = body.values["s_vec"]
 
 
 def one(trace, kind, **match):
@@ -54,7 +45,7 @@ def test_step_entered_names_the_process_the_path_the_step_and_its_goal(body, dri
 
 def test_a_child_steps_events_carry_the_path_down_to_it(body, drive):
     body.values["s_vec"] = Vector(-1, 0)
-    body.on_tick = follow
+    body.on_tick = turn_towards_target
     parent = Step("P", goal=Condition("need", 0.0),
                   anticipations=(Condition("s_vec", ANYTHING), Condition("s_dir", Matches("s_vec"))),
                   children=(mover(),))
@@ -67,7 +58,7 @@ def test_a_child_steps_events_carry_the_path_down_to_it(body, drive):
 
 def test_step_done_counts_the_iterations_and_every_conflict_on_the_way(body, drive):
     body.motor_results["m_a"] = [Result(0), Result(0), Result(1)]
-    body.on_tick = follow
+    body.on_tick = turn_towards_target
     trace = Trace()
     done, _ = drive(executor(body, trace).run(mover(max_conflicts=5), Condition("s_dir", Vector(1, 0))),
                     body)
@@ -195,7 +186,7 @@ def test_a_changed_assignment_names_the_child_its_goal_source_and_both_values(bo
     headings = iter([Vector(0, -1)])
 
     def turn(b, moved):
-        follow(b, moved)
+        turn_towards_target(b, moved)
         b.values["s_vec"] = next(headings, b.values["s_vec"])
 
     body.on_tick = turn
@@ -279,7 +270,7 @@ def test_an_arbiter_with_a_disabled_trace_or_none_still_decides():
 def test_every_event_is_a_flat_json_object_with_a_tick_and_a_documented_kind(body, drive):
     body.values["s_vec"] = Vector(-1, 0)
     body.motor_results["m_a"] = [Result(0), Result(1)]
-    body.on_tick = follow
+    body.on_tick = turn_towards_target
     parent = Step("P", goal=Condition("s_chg", Change(1)),
                   anticipations=(Condition("s_vec", ANYTHING), Condition("s_dir", Matches("s_vec"))),
                   children=(mover(max_conflicts=1),), max_conflicts=1)
@@ -295,7 +286,7 @@ def test_every_event_is_a_flat_json_object_with_a_tick_and_a_documented_kind(bod
 
 def test_without_detail_the_chatty_events_are_dropped_and_the_rest_kept(body, drive):
     body.motor_results["m_a"] = [Result(0), Result(1)]
-    body.on_tick = follow
+    body.on_tick = turn_towards_target
     trace = Trace(detail=False)
     drive(executor(body, trace).run(mover(max_conflicts=1), Condition("s_dir", Vector(1, 0))), body)
     kinds = {e["kind"] for e in trace.events}

@@ -21,6 +21,7 @@ def make(body: str = "grid", **kwargs) -> gymnasium.Env:
     return gymnasium.make(ENV_ID, body=body, **kwargs)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("body", ["grid", "mujoco"])
 def test_gymnasiums_env_checker_passes_wrapped_and_unwrapped(body: str) -> None:
     env = make(body, ticks=50, render_mode="rgb_array")

@@ -38,6 +38,7 @@ def render_in_subprocess(backend: str) -> dict:
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("backend", [
     "egl",
     pytest.param("osmesa", marks=pytest.mark.skipif(

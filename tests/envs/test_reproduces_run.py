@@ -78,6 +78,7 @@ def trace_events(folder) -> list[dict]:
     return [json.loads(line) for line in (folder / "trace.jsonl").read_text().splitlines()]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("body", ["grid", "mujoco"])
 @pytest.mark.parametrize("interface", ["gymnasium", "dm_env"])
 def test_the_structural_policy_writes_the_episode_csv_of_embodied_pet_run(

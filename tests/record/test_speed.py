@@ -30,6 +30,7 @@ class Watched(VideoRecorder):
         super()._write(frame, state)
 
 
+@pytest.mark.slow
 def test_a_real_time_clip_has_its_frames_and_the_pet_moves_little_between_them(tmp_path):
     cfg = config.validate({**config.defaults(), "ticks": 70, "seed": 2})
     rec = Watched(size=(320, 240), fps=30, speed=1.0, ticks=(40, 60))
@@ -45,6 +46,7 @@ def test_a_real_time_clip_has_its_frames_and_the_pet_moves_little_between_them(t
     assert gaps.max() < 2 / 30 and gaps.mean() == pytest.approx(1 / 30, rel=0.05)
 
 
+@pytest.mark.slow
 def test_the_cli_takes_a_speed_and_a_stretch_of_ticks(tmp_path):
     out = tmp_path / "run"
     res = subprocess.run([sys.executable, "-m", "embodied_pet.cli", "run", "--body", "grid",

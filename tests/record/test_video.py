@@ -56,6 +56,7 @@ def assert_valid_video(path: Path, frames: int) -> list[np.ndarray]:
     return images
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("backend", [
     "egl",
     pytest.param("osmesa", marks=pytest.mark.skipif(

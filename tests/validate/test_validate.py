@@ -18,14 +18,11 @@ from embodied_pet.validate import parse_seeds, validate
 from embodied_pet.validate.backends import run_jobs
 from embodied_pet.validate.jobs import make_jobs
 
+from helpers import cli
+
 LIBS = Path(__file__).parent / "libs"
 EXAMPLE = Path(__file__).parents[2] / "examples" / "explorer.py"
 CSVS = ("episodes.csv", "steps.csv", "anticipations.csv")
-
-
-def cli(*args: str, **kw) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "embodied_pet.cli", *args], capture_output=True,
-                          text=True, check=False, **kw)
 
 
 @pytest.fixture(scope="module")
@@ -70,6 +67,7 @@ def test_a_validate_row_agrees_with_a_run_of_the_same_episode(sweep, tmp_path, b
     assert antic == again["anticipations"]
 
 
+@pytest.mark.slow
 def test_one_worker_two_workers_and_ray_write_identical_csvs(sweep, tmp_path):
     _, out = sweep
     one = tmp_path / "one"
@@ -172,6 +170,7 @@ def test_the_example_library_validates_on_both_bodies(tmp_path):
     assert {s["step"] for s in report.steps} >= {"S0", "S3", "S4", "S5"}
 
 
+@pytest.mark.slow
 def test_ctrl_c_stops_the_workers_and_leaves_no_folder(tmp_path, session_processes):
     out = tmp_path / "v"
     proc = subprocess.Popen([sys.executable, "-m", "embodied_pet.cli", "validate", "--bodies",
@@ -196,6 +195,7 @@ def test_seed_ranges():
     assert parse_seeds("5, 1-2,5") == [5, 1, 2]
 
 
+@pytest.mark.slow
 def test_the_video_of_the_worst_episode_is_that_very_episode(tmp_path):
     out = tmp_path / "v"
     report = validate(bodies=("grid",), seeds=range(3), ticks=150, videos="worst", out=out)
@@ -213,6 +213,7 @@ def test_the_video_of_the_worst_episode_is_that_very_episode(tmp_path):
     assert video in (out / "report.md").read_text()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("body", ["grid", "mujoco"])
 def test_the_example_library_runs_and_explains(tmp_path, body):
     res = cli("explain", "--library", str(EXAMPLE))

@@ -16,21 +16,17 @@ from embodied_pet import config, runner
 from embodied_pet.bodies.mujoco import odor
 from embodied_pet.bodies.mujoco.body import MujocoBody, SimulationError
 from embodied_pet.bodies.mujoco.controller import ControllerConfig, drive_command
-from embodied_pet.bodies.mujoco.settings import MujocoSettings
 from embodied_pet.core.outcomes import Result, Vector
 
+from helpers import pet_body
+
 CELL = 0.25  # m: one grid cell, the paper's movement step
-
-
-def _body(**settings: object) -> MujocoBody:
-    """The default room with its own start state (pet at the centre, ball at (0, 1))."""
-    return MujocoBody(MujocoSettings(start="room", **settings), seed=0)  # type: ignore[arg-type]
 
 
 @pytest.fixture(scope="module")
 def body() -> MujocoBody:
     """One body shared by the tests that place the pet before they look."""
-    return _body()
+    return pet_body()
 
 
 def _move(body: MujocoBody, symbols: tuple[str, ...], ticks: int = 1) -> list[dict[str, int]]:
@@ -176,7 +172,7 @@ def test_the_bumper_reflex_backs_off_while_turning_away() -> None:
 
 
 def test_a_pet_that_bumped_a_wall_turns_away_and_drives_along_it() -> None:
-    body = _body()
+    body = pet_body()
     _place(body, 0.0, -1.55, -math.pi / 2)  # the south wall ahead
     results = [r["p6"] for r in _move(body, ("p6",), 3)]
     assert results[-1] == 0
@@ -189,7 +185,7 @@ def test_a_pet_that_bumped_a_wall_turns_away_and_drives_along_it() -> None:
 # -- health ----------------------------------------------------------------------------------
 
 def test_a_non_finite_state_raises_simulation_error_naming_the_tick() -> None:
-    body = _body()
+    body = pet_body()
     _move(body, ("p3",), 3)
     body._d.qvel[0] = float("nan")
     with pytest.raises(SimulationError, match="tick 3"):
@@ -199,7 +195,7 @@ def test_a_non_finite_state_raises_simulation_error_naming_the_tick() -> None:
 def test_a_mujoco_warning_raises_simulation_error_naming_it() -> None:
     import mujoco
 
-    body = _body()
+    body = pet_body()
     body._d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number = 1
     with pytest.raises(SimulationError, match="mjWARN_BADQACC at tick 0"):
         body.tick()
@@ -222,6 +218,6 @@ def test_one_seed_gives_an_identical_episode_and_another_seed_another() -> None:
 
 
 def test_results_are_results() -> None:
-    body = _body()
+    body = pet_body()
     _move(body, ("p4",))
     assert isinstance(body.primitives["p4"].read(), Result)

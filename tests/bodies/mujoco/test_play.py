@@ -15,9 +15,10 @@ from embodied_pet.bodies.mujoco.body import MujocoBody, SimulationError
 from embodied_pet.bodies.mujoco.models import BALL_RADIUS
 from embodied_pet.bodies.mujoco.physics import PetPhysics
 from embodied_pet.bodies.mujoco.rooms import room_variant
-from embodied_pet.bodies.mujoco.settings import MujocoSettings
 from embodied_pet.bodies.mujoco.skirting import skirting_width
 from embodied_pet.core.outcomes import Vector
+
+from helpers import pet_body
 
 HALF = 2.0  # m: half the default room's side
 CONTACT = 0.117 + BALL_RADIUS + 0.002  # m from the pet's frame to a ball resting on the bumper
@@ -25,7 +26,7 @@ CONTACT = 0.117 + BALL_RADIUS + 0.002  # m from the pet's frame to a ball restin
 
 def _body() -> MujocoBody:
     """The default room without noise, the pet's frame at the centre."""
-    return MujocoBody(MujocoSettings(start="room", odor_noise=0.0, drive_noise=0.0), seed=0)
+    return pet_body(odor_noise=0.0, drive_noise=0.0)
 
 
 @pytest.fixture(scope="module")

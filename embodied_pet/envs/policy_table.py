@@ -1,5 +1,6 @@
-"""Policies side by side on the forage task: the structural agent, a random policy, any
-Gymnasium-compatible policy, each on the same seeds of the same Gymnasium env.
+"""A table of policies on the forage task: the structural agent, a random policy, any
+Gymnasium-compatible policy, each on the same seeds of the same Gymnasium env (``embodied-pet
+compare`` is something else: one library on two bodies, side by side in a video).
 
 A policy is named ``structural``, ``random`` or ``module:attr``; ``attr`` is a factory called
 with the env (a class, a function) that returns the policy: a callable ``obs -> action``, or an
@@ -65,7 +66,7 @@ def as_policy(made: Any) -> Policy:
 
 
 @dataclass
-class Episode:
+class PolicyEpisode:
     """What one policy achieved in one episode."""
 
     policy: str
@@ -83,9 +84,9 @@ def on_thresholds(cfg: Mapping[str, Any]) -> dict[str, float]:
     return {p.need: p.on_above for p in config_mod.policies(dict(cfg))}
 
 
-def compare(policies: Sequence[str], body: str, seeds: Sequence[int], ticks: int,
-            room: str | None = None, config: Mapping[str, Any] | str | Path | None = None,
-            ) -> list[Episode]:
+def play_policies(policies: Sequence[str], body: str, seeds: Sequence[int], ticks: int,
+                  room: str | None = None, config: Mapping[str, Any] | str | Path | None = None,
+                  ) -> list[PolicyEpisode]:
     """Every policy on every seed, on one env; episodes in policy, then seed order."""
     env = gymnasium.make(ENV_ID, body=body, room=room, ticks=ticks, config=config)
     task = task_of(env)
@@ -97,14 +98,15 @@ def compare(policies: Sequence[str], body: str, seeds: Sequence[int], ticks: int
         for seed in seeds:
             played = play(env, policy, seed)
             rows = metrics.read_rows(played.table.to_csv())
-            out.append(Episode(name, seed, len(rows), played.ended, played.ret, played.mean_drive,
-                               {n: metrics.share_above(rows, n, level) for n, level in on.items()},
-                               {a: metrics.visits_per_1000(rows, a) for a in activities}))
+            out.append(PolicyEpisode(
+                name, seed, len(rows), played.ended, played.ret, played.mean_drive,
+                {n: metrics.share_above(rows, n, level) for n, level in on.items()},
+                {a: metrics.visits_per_1000(rows, a) for a in activities}))
     env.close()
     return out
 
 
-def table(episodes: Sequence[Episode], thresholds: Mapping[str, float]) -> str:
+def table(episodes: Sequence[PolicyEpisode], thresholds: Mapping[str, float]) -> str:
     """The episodes as a text table, then each policy's mean over its seeds."""
     needs = list(thresholds)
     activities = list(episodes[0].visits) if episodes else []
@@ -112,7 +114,7 @@ def table(episodes: Sequence[Episode], thresholds: Mapping[str, float]) -> str:
              *(f"{n}>{thresholds[n]:g}" for n in needs),
              *("dock visits/1000" if a == "eating" else f"{a}/1000" for a in activities)]
 
-    def cells(e: Episode | None, rows: Sequence[Episode]) -> list[str]:
+    def cells(e: PolicyEpisode | None, rows: Sequence[PolicyEpisode]) -> list[str]:
         mean = statistics.fmean
         return [rows[0].policy, "mean" if e is None else str(e.seed),
                 f"{mean(r.ticks for r in rows):.0f}", "" if e is None else e.ended,

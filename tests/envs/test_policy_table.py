@@ -9,7 +9,7 @@ import textwrap
 import pytest
 
 from embodied_pet import metrics
-from embodied_pet.envs.compare import compare, table
+from embodied_pet.envs.policy_table import play_policies, table
 from embodied_pet.errors import ConfigError
 
 IDLE = textwrap.dedent("""
@@ -26,7 +26,7 @@ def test_each_policy_runs_the_same_seeds_and_its_needs_and_visits_are_measured(
         tmp_path, monkeypatch) -> None:
     (tmp_path / "my_agents.py").write_text(IDLE)
     monkeypatch.syspath_prepend(str(tmp_path))
-    episodes = compare(["structural", "random", "my_agents:Idle"], "grid", [0, 1], ticks=400)
+    episodes = play_policies(["structural", "random", "my_agents:Idle"], "grid", [0, 1], ticks=400)
     assert [(e.policy, e.seed) for e in episodes] == [
         ("structural", 0), ("structural", 1), ("random", 0), ("random", 1),
         ("my_agents:Idle", 0), ("my_agents:Idle", 1)]
@@ -42,7 +42,7 @@ def test_each_policy_runs_the_same_seeds_and_its_needs_and_visits_are_measured(
 
 def test_an_unknown_policy_names_what_is_allowed() -> None:
     with pytest.raises(ConfigError, match="'structural', 'random'.*module:attr"):
-        compare(["greedy"], "grid", [0], ticks=5)
+        play_policies(["greedy"], "grid", [0], ticks=5)
 
 
 def test_dock_visits_count_the_starts_of_eating() -> None:
