@@ -26,7 +26,6 @@ from embodied_pet.errors import (
     ConfigError,
     Interrupted,
     SimulationError,
-    check_one_of,
 )
 
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
@@ -186,100 +185,23 @@ def _names(text: str) -> list[str]:
     return [b.strip() for b in text.split(",") if b.strip()]
 
 
-def _set_room(cfg: dict[str, Any], kind: BodyKind, room: str) -> None:
-    """The body's room: one of its rooms, or ``default``."""
-    check_one_of(f"--room (of the {kind.name} body)", room, kind.room_choices())
-    cfg[kind.name][kind.room_field] = kind.resolve_room(room)
-
-
-def _set_rooms(cfg: dict[str, Any], kinds: list[BodyKind], args: argparse.Namespace) -> None:
-    """``--room`` for the run's body (compare: for each body that has it), then ``--layout``."""
-    if args.room is not None:
-        having = [k for k in kinds if k.resolve_room(args.room) is not None]
-        for kind in (having if len(kinds) > 1 else []) or kinds[-1:]:
-            _set_room(cfg, kind, args.room)  # a room no body has: the last one's error
-    if args.layout is not None:
-        if args.room is not None and [k.name for k in kinds] == [registry.LAYOUT_BODY]:
-            raise ConfigError(f"give the {registry.LAYOUT_BODY}'s room as --room or as --layout, "
-                              "not both")
-        layout = registry.builtin(registry.LAYOUT_BODY)
-        cfg[layout.name][layout.room_field] = args.layout
-
-
-def _set_faults(cfg: dict[str, Any], kind: BodyKind, faults: list[str]) -> None:
-    if not kind.faults:
-        having = [k.name for k in registry.kinds() if k.faults]
-        raise ConfigError(f"--fault applies to a body with faults ({', '.join(having)}); the "
-                          f"{kind.name} body has none")
-    pairs = []
-    for text in faults:
-        name, _, tick = str(text).partition("@")
-        if name not in kind.faults or not (tick.isascii() and tick.isdigit()):
-            raise ConfigError(f"--fault must be NAME@TICK with NAME one of {list(kind.faults)} "
-                              f"and TICK an integer >= 0, e.g. {kind.faults[0]}@100; got {text!r}")
-        pairs.append([name, int(tick)])
-    cfg[kind.name]["faults"] = pairs
+def options(args: argparse.Namespace) -> config_mod.Options:
+    """The run options a command's arguments give."""
+    return config_mod.Options(
+        config=args.config, library=args.library, body=args.body,
+        bodies=tuple(_names(args.bodies)) if args.command == "compare" else (),
+        ticks=args.ticks, seed=args.seed, room=args.room, layout=args.layout,
+        play_off=args.play_off, trace=args.trace, faults=tuple(args.fault or ()),
+        no_video=args.no_video, no_rerun=args.no_rerun, rerun_images=args.rerun_images,
+        gl=args.gl, camera=args.camera, fps=args.fps, video_every=args.video_every,
+        speed=args.speed, quality=args.quality, size=args.size, video_ticks=args.video_ticks)
 
 
 def resolve_config(args: argparse.Namespace) -> dict[str, Any]:
-    """Defaults, then the config file, then the command-line options; validated (compare: the
-    configuration both bodies share, each body's section added)."""
-    cfg = config_mod.resolve(args.config, args.library, args.body)
-    for key in ("ticks", "seed"):
-        value = getattr(args, key)
-        if value is not None:
-            cfg[key] = value
-    if args.command == "compare":
-        kinds = registry.get_all([registry.canonical(b) for b in _names(args.bodies)])
-        for kind in kinds:
-            cfg.setdefault(kind.name, kind.defaults())
-    else:
-        kinds = [config_mod.body_kind(cfg)]
-    _set_rooms(cfg, kinds, args)
-    if args.play_off is not None:
-        cfg["arbiter"]["play_off"] = args.play_off
-    if args.trace is not None:
-        cfg["trace"] = args.trace
-    if args.fault:
-        _set_faults(cfg, kinds[0], args.fault)
-    rec = cfg["record"]
-    if args.no_video:
-        rec["video"] = False
-    if args.no_rerun:
-        rec["rerun"] = False
-    if args.rerun_images:
-        rec["rerun_images"] = True
-    if args.video_every is not None:
-        rec["speed"] = None  # a time-lapse of ticks instead of a playback speed
-    for key, value in (("gl", args.gl), ("camera", args.camera), ("fps", args.fps),
-                       ("video_every", args.video_every), ("quality", args.quality),
-                       ("speed", args.speed)):
-        if value is not None:
-            rec[key] = value
-    if args.size is not None:
-        rec["size"] = _size(args.size)
-    if args.video_ticks is not None:
-        rec["video_ticks"] = _stretch(args.video_ticks)
-    if args.command == "compare":
-        return cfg  # validated for each body (pair.body_configs)
-    return config_mod.validate(cfg)
-
-
-def _stretch(text: str) -> list[int]:
-    try:
-        a, b = (int(v) for v in text.split(":"))
-    except ValueError:
-        raise ConfigError(f"--video-ticks must look like 40:60 (ticks A <= t < B), "
-                          f"got {text!r}") from None
-    return [a, b]
-
-
-def _size(text: str) -> list[int]:
-    try:
-        w, h = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise ConfigError(f"--size must look like 640x480, got {text!r}") from None
-    return [w, h]
+    """The configuration the arguments ask for (see :func:`embodied_pet.config.run_config`);
+    compare: the one both bodies share."""
+    opts = options(args)
+    return config_mod.pair_config(opts) if opts.bodies else config_mod.run_config(opts)
 
 
 def _select_gl(cfg: dict[str, Any], kinds: list[BodyKind]) -> None:
@@ -338,7 +260,7 @@ def _compare(args: argparse.Namespace) -> int:
 
     cfg = resolve_config(args)
     bodies = [registry.canonical(b) for b in _names(args.bodies)]
-    configs = body_configs(cfg, bodies)  # validated, before anything runs
+    configs = body_configs(cfg, bodies)  # each validated, before anything runs
     kinds = [config_mod.body_kind(c) for c in configs]
     _select_gl(cfg, kinds)
     w, h = cfg["record"]["size"]

@@ -1,4 +1,8 @@
-"""Finds plug-ins by name: ``module:attr`` (a dotted import path) or ``path/to/file.py:attr``.
+"""Finds plug-ins by name: ``module:attr`` (a dotted import path), ``path/to/file.py:attr`` or
+``path/to/package:attr`` (a folder with an ``__init__.py``).
+
+A file in a folder with an ``__init__.py`` is loaded as a module of that package, so a plug-in
+can be several modules that import each other relatively (``from .settings import ...``).
 
 Step libraries (``--library``) and bodies (``--body``) are both found this way. A plug-in is
 loaded once per name and process, so every episode of a sweep runs the very same objects.
@@ -66,24 +70,7 @@ def load(name: str, what: str, kind: type[T], default_attr: str) -> T:
 
 def _import(where: str, name: str, what: str) -> object:
     if is_file_spec(where):
-        path = Path(where).expanduser().resolve()
-        if not path.is_file():
-            raise ConfigError(f"{what} {name!r}: the file {str(path)!r} does not exist")
-        key = f"embodied_pet_{what}_" + hashlib.sha1(str(path).encode()).hexdigest()[:12]
-        module = sys.modules.get(key)
-        if module is None:
-            spec = importlib.util.spec_from_file_location(key, path)
-            if spec is None or spec.loader is None:
-                raise ConfigError(f"{what} {name!r}: {str(path)!r} is not a Python file")
-            module = importlib.util.module_from_spec(spec)
-            sys.modules[key] = module
-            try:
-                spec.loader.exec_module(module)
-            except Exception as exc:  # noqa: BLE001 - a user's plug-in may raise anything
-                del sys.modules[key]
-                raise ConfigError(f"{what} {name!r}: importing {str(path)!r} failed: "
-                                  f"{type(exc).__name__}: {exc}") from None
-        return module
+        return _import_file(Path(where).expanduser().resolve(), name, what)
     try:
         return importlib.import_module(where)
     except ModuleNotFoundError as exc:
@@ -92,3 +79,44 @@ def _import(where: str, name: str, what: str) -> object:
     except Exception as exc:  # noqa: BLE001 - a user's plug-in may raise anything
         raise ConfigError(f"{what} {name!r}: importing {where!r} failed: "
                           f"{type(exc).__name__}: {exc}") from None
+
+
+def _import_file(path: Path, name: str, what: str) -> object:
+    """A plug-in's file, or its folder: in a folder with an ``__init__.py`` the file is a module
+    of that package (its relative imports work), and the folder itself names the package."""
+    if path.is_dir():
+        if not (path / "__init__.py").is_file():
+            raise ConfigError(f"{what} {name!r}: the folder {str(path)!r} has no __init__.py; "
+                              "name a file of it, or make it a package")
+        return _exec(path / "__init__.py", _key(what, path), name, what, package=True)
+    if not path.is_file():
+        raise ConfigError(f"{what} {name!r}: the file {str(path)!r} does not exist")
+    if not (path.parent / "__init__.py").is_file():
+        return _exec(path, _key(what, path), name, what)
+    package = _key(what, path.parent)
+    _exec(path.parent / "__init__.py", package, name, what, package=True)
+    return _exec(path, f"{package}.{path.stem}", name, what)
+
+
+def _key(what: str, path: Path) -> str:
+    """The module name a plug-in file or folder is loaded under (the same in every process)."""
+    return f"embodied_pet_{what}_" + hashlib.sha1(str(path).encode()).hexdigest()[:12]
+
+
+def _exec(path: Path, key: str, name: str, what: str, package: bool = False) -> object:
+    module = sys.modules.get(key)
+    if module is not None:
+        return module
+    spec = importlib.util.spec_from_file_location(
+        key, path, submodule_search_locations=[str(path.parent)] if package else None)
+    if spec is None or spec.loader is None:
+        raise ConfigError(f"{what} {name!r}: {str(path)!r} is not a Python file")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[key] = module
+    try:
+        spec.loader.exec_module(module)
+    except Exception as exc:  # noqa: BLE001 - a user's plug-in may raise anything
+        del sys.modules[key]
+        raise ConfigError(f"{what} {name!r}: importing {str(path)!r} failed: "
+                          f"{type(exc).__name__}: {exc}") from None
+    return module

@@ -77,7 +77,7 @@ def pipeline_vs_raw(ep: Any, states: list[Any], huds: list[Any], size: tuple[int
                     camera: str, quality: str, encoders: list[tuple[str, int | None]],
                     repeats: int) -> None:
     """Raw renders against the pipeline with each (x264 preset, threads), interleaved."""
-    from embodied_pet.bodies.mujoco.view import MujocoFrames
+    from embodied_pet.bodies.rendering import MujocoFrames
     from embodied_pet.record.hud import draw_hud
     from embodied_pet.record.video import VideoWriter
 
@@ -137,7 +137,7 @@ def pipeline_vs_raw(ep: Any, states: list[Any], huds: list[Any], size: tuple[int
 
 
 def presets(ep: Any, states: list[Any], repeats: int) -> None:
-    from embodied_pet.bodies.mujoco.view import QUALITIES, MujocoFrames
+    from embodied_pet.bodies.rendering import QUALITIES, MujocoFrames
 
     sizes = ((640, 480), (320, 240))
     results: dict[tuple[str, tuple[int, int]], list[float]] = {}

@@ -8,6 +8,19 @@ BodyKind` (its maker, settings, rooms and view). Engine-free: nothing here impor
   episode table, a description for ``config.json``, geometry for the figures, watchdogs.
 - :class:`BodyView` (optional): what draws a body: frames for video and env rendering, the
   rerun scene and the poses it animates.
+
+Writing one (``examples/disc`` is a worked example):
+
+- Import no engine when the module is loaded (import it in ``make`` and ``view``): a command
+  loads the plug-in before it chooses the off-screen GL backend, which MuJoCo fixes when it is
+  first imported.
+- The library names its primitives by symbol (the paper's pet: ``p1``..``p9``, Table I); bind
+  them with :func:`embodied_pet.core.primitives.bind`.
+- ``activity`` uses the words the library's processes declare (the paper's: ``eating``,
+  ``playing``), else ``moving`` or ``idle``.
+- Names the metrics read where a body has them: ``ball_x``, ``ball_y`` among the extra columns
+  and ``size`` (width, height in m) in :meth:`Body.describe` give the share of ticks the toy
+  lies in a corner.
 """
 
 from __future__ import annotations
@@ -43,6 +56,8 @@ class Violation:
         message: the one-line explanation, with the tick and the simulated time.
         fatal: the run cannot go on, whatever the policy.
         stops: it stops the run under the ``stop`` policy.
+        ends_episode: a state the episode ends in rather than an error (the pet fell over): an
+            environment terminates the episode there (its other stopping violations raise).
     """
 
     check: str
@@ -51,6 +66,7 @@ class Violation:
     message: str
     fatal: bool = False
     stops: bool = True
+    ends_episode: bool = False
 
 
 class FigureGeometry(TypedDict):

@@ -1,7 +1,8 @@
 """A kind of body, as it registers: its maker, settings type, rooms and view, in one record.
 
 A body written outside the package is a :class:`BodyKind` too, found with
-``--body module:attr`` or ``--body path/to/file.py:attr`` (``attr`` defaults to ``BODY``).
+``--body module:attr``, ``--body path/to/file.py:attr`` or ``--body path/to/package:attr``
+(``attr`` defaults to ``BODY``).
 """
 
 from __future__ import annotations
@@ -54,6 +55,9 @@ class BodyKind:
             after the last tick), raising ConfigError.
         faults: the faults ``--fault NAME@TICK`` may inject; the settings then have a
             ``faults`` field of [name, tick] pairs.
+        watchdog_field: the settings field (``stop`` or ``report``) that says whether a failed
+            watchdog stops the run; an environment sets it to ``report`` and ends or fails the
+            episode itself (see ``Violation.ends_episode``). None: the body has no such switch.
         summary: one line on what it is (``--help``, the README's table of bodies).
     """
 
@@ -68,6 +72,7 @@ class BodyKind:
     gl: bool = False
     check: Callable[[Any, int], None] | None = None
     faults: tuple[str, ...] = ()
+    watchdog_field: str | None = None
     summary: str = ""
 
     def __post_init__(self) -> None:

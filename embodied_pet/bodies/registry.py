@@ -58,8 +58,8 @@ def is_plugin(name: str) -> bool:
 
 
 def canonical(name: str) -> str:
-    """``name`` as a configuration stores it: a plug-in file's path made absolute (so that a
-    worker in another folder finds it), anything else as it is."""
+    """``name`` as a configuration stores it: a plug-in file's or folder's path made absolute
+    (so that a worker in another folder finds it), anything else as it is."""
     if isinstance(name, str) and name not in BUILTIN and is_plugin(name):
         where, attr = plugins.split(name, PLUGIN_ATTR)
         if plugins.is_file_spec(where):

@@ -17,7 +17,6 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from embodied_pet import config as config_mod
 from embodied_pet.bodies import registry
 from embodied_pet.envs.interface import MOVEMENTS, Field
 from embodied_pet.envs.task import SEED_BOUND, EpisodeEnded, PetTask
@@ -58,7 +57,7 @@ class PetEnv(gymnasium.Env[dict[str, Any], np.int64]):
         self.render_mode = render_mode
         self.observation_space = spaces.Dict([(f.name, space(f)) for f in self.task.fields])
         self.action_space = spaces.Discrete(len(MOVEMENTS))
-        seconds = config_mod.body_settings(self.task.config).tick_seconds
+        seconds = self.task.run.settings.tick_seconds
         self.metadata = {**self.metadata, "render_fps": 1.0 / seconds}
         self._first = True
 

@@ -12,8 +12,9 @@ library's derived needs and reads the observation (:mod:`embodied_pet.envs.inter
   ``drive(first) - drive(last)``; a discounted return rewards keeping the drive low early.
 - **Termination**: the battery is empty (``hunger`` reaches 1; on the MuJoCo pet hunger is
   1 - state of charge) or the pet tips over (the chassis' up axis more than 60 degrees from
-  vertical: ``physics.upright() < 0.5``, the MuJoCo body's ``tipped_over`` watchdog). The
-  body's other watchdogs (a body out of the room or above ``max_speed``, a MuJoCo warning) raise
+  vertical: ``physics.upright() < 0.5``, the MuJoCo body's ``tipped_over`` watchdog: a
+  violation that ``ends_episode``). The body's other watchdogs (a body out of the room or
+  above ``max_speed``, a MuJoCo warning) raise
   :class:`~embodied_pet.errors.SimulationError`, as a diverged dm_control physics does.
 - **Truncation**: after the configuration's ``ticks`` (default 2000).
 """
@@ -31,6 +32,7 @@ import numpy as np
 from embodied_pet import config as config_mod
 from embodied_pet.bodies.contract import QUALITIES, Body, FrameSource
 from embodied_pet.bodies.kind import BodyKind
+from embodied_pet.config import RunConfig
 from embodied_pet.core.conditions import Tolerance
 from embodied_pet.core.needs import DerivedNeeds
 from embodied_pet.envs.frames import frame_source, select_gl
@@ -83,8 +85,8 @@ def task_config(config: Mapping[str, Any] | str | Path | None = None, *, body: s
     cfg.update(seed=cfg["seed"] if seed is None else seed,
                ticks=cfg["ticks"] if ticks is None else ticks)
     cfg["record"].update(video=False, rerun=False, rerun_images=False)
-    if "watchdog" in cfg[kind.name]:
-        cfg[kind.name]["watchdog"] = "report"  # ``_end`` decides: tipping over terminates
+    if kind.watchdog_field is not None:  # ``_end`` decides: tipping over terminates
+        cfg[kind.name][kind.watchdog_field] = "report"
     return config_mod.validate(cfg)
 
 
@@ -121,10 +123,11 @@ class PetTask:
         self.config = task_config(config, body=body, room=room, seed=seed, ticks=ticks,
                                   library=library)
         self.name = task
-        self.library = config_mod.library(self.config)
-        self.kind: BodyKind = config_mod.body_kind(self.config)
-        self.ticks: int = self.config["ticks"]
-        self.tolerance = Tolerance(heading_deg=self.config["heading_tolerance_deg"])
+        self.run: RunConfig = config_mod.typed(self.config)
+        self.library = self.run.step_library
+        self.kind: BodyKind = self.run.kind
+        self.ticks: int = self.run.ticks
+        self.tolerance = Tolerance(heading_deg=self.run.heading_tolerance_deg)
         kind = self.kind
         if camera is None:
             camera = kind.cameras[0] if kind.cameras else ""
@@ -164,7 +167,7 @@ class PetTask:
             raise ConfigError(f"seed must be an integer >= 0, got {seed!r}")
         self._close_episode()
         kind = self.kind
-        body = kind.build(self.config[kind.name], int(seed))
+        body = kind.make(self.run.settings, int(seed))
         self.library.check(body.primitives, body.need_names, kind.name)
         self.body, self.seed, self.tick, self.ended = body, int(seed), 0, None
         self.physics = body.physics
@@ -260,8 +263,8 @@ class PetTask:
         if "hunger" in self.library.needs and self.need("hunger") >= 1.0:
             return "battery empty"
         for v in self._body().violations:  # the body's watchdogs only report here
-            if v.check == "tipped_over":
-                return "tipped over"
+            if v.ends_episode:  # the pet fell over: a state the episode ends in
+                return v.check.replace("_", " ")
             if v.stops:  # out of the room, too fast: the physics went wrong, as before
                 raise SimulationError(v.message)
         return None

@@ -1,9 +1,8 @@
 """Records an episode as video.mp4: frames from the body, the HUD from the episode table, H.264.
 
-:class:`VideoRecorder` implements the runner's Recorder protocol. It picks the frame source by
-body (a MuJoCo camera through :class:`~embodied_pet.record.frames.MujocoFrames`, or the grid
-room drawn by :class:`~embodied_pet.record.frames.GridFrames`), draws the HUD from the latest
-table row and hands the frame to a :class:`~embodied_pet.record.video.VideoWriter`, whose
+:class:`VideoRecorder` implements the runner's Recorder protocol. The body's view gives the
+frame source (the MuJoCo pet: a camera through ``mujoco.Renderer``; the grid pet: its room
+drawn with numpy); the recorder draws the HUD from the latest table row and hands the frame to a :class:`~embodied_pet.record.video.VideoWriter`, whose
 encoder thread works while the next ticks are simulated and rendered. The video appears in the
 run folder only when the run succeeds.
 """

@@ -12,6 +12,7 @@ from typing import IO, Any
 from embodied_pet import config as config_mod
 from embodied_pet.bodies.contract import Body, BodyView
 from embodied_pet.bodies.kind import BodyKind
+from embodied_pet.config import RunConfig
 from embodied_pet.core import primitives as core_primitives
 from embodied_pet.core.agent import Agent
 from embodied_pet.core.arbiter import Arbiter
@@ -24,9 +25,11 @@ from embodied_pet.runner.table import EpisodeTable, columns
 
 @dataclass
 class Episode:
-    """Everything one run is made of."""
+    """Everything one run is made of: its configuration (as ``config.json`` holds it, and typed),
+    step library, body, agent, trace and table."""
 
     config: dict[str, Any]
+    run: RunConfig
     library: StepLibrary
     kind: BodyKind
     body: Body
@@ -86,9 +89,9 @@ def build(cfg: dict[str, Any], record_trace: bool = True, table_sink: IO[str] | 
     Raises:
         LibraryError: the body lacks a primitive or a need the library uses.
     """
-    library = config_mod.library(cfg)
-    kind = config_mod.body_kind(cfg)
-    body = kind.build(cfg[kind.name], cfg["seed"])
+    run = config_mod.typed(cfg)
+    library, kind = run.step_library, run.kind
+    body = kind.make(run.settings, run.seed)
     library.check(body.primitives, body.need_names, kind.name)
     trace = make_trace(cfg, record_trace, trace_sink)
     if trace.enabled:  # the body's own events (the MuJoCo pet's watchdogs and faults)
@@ -96,7 +99,7 @@ def build(cfg: dict[str, Any], record_trace: bool = True, table_sink: IO[str] | 
     agent = make_agent(cfg, library, body, trace)
     table = EpisodeTable(columns(library.needs, [p.name for p in library.processes],
                                  body.extra_columns), sink=table_sink)
-    return Episode(cfg, library, kind, body, agent, trace, table)
+    return Episode(cfg, run, library, kind, body, agent, trace, table)
 
 
 def make_trace(cfg: dict[str, Any], record: bool = True, sink: IO[str] | None = None) -> Trace:

@@ -67,6 +67,9 @@ def body_configs(cfg: dict[str, Any], bodies: Sequence[str]) -> list[dict[str, A
         bcfg = copy.deepcopy(cfg)
         bcfg["body"] = spec
         bcfg.setdefault(kind.name, kind.defaults())
+        for other in kinds:  # the other plug-in's section is the other body's business
+            if other is not kind and other.name not in registry.BUILTIN:
+                bcfg.pop(other.name, None)
         if not kind.cameras:  # the camera is the other body's
             bcfg["record"]["camera"] = None
         out.append(config_mod.validate(bcfg))
@@ -98,9 +101,8 @@ def compare(cfg: dict[str, Any], out: str | Path, size: tuple[int, int] = (640, 
         ConfigError: not two bodies, or a body without a view.
     """
     configs = body_configs(cfg, bodies)
-    rec = cfg["record"]
-    stretch = tuple(rec["video_ticks"]) if rec["video_ticks"] else None
-    clock = FrameClock(rec["fps"], rec["video_every"], rec["speed"], stretch)  # type: ignore[arg-type]
+    rec = config_mod.typed(configs[0]).record  # what both share
+    clock = FrameClock(rec.fps, rec.video_every, rec.speed, rec.video_ticks)
     with RunFolder(out) as folder:
         sinks = []
         episodes: list[tuple[Episode, _Subfolder]] = []
@@ -108,7 +110,7 @@ def compare(cfg: dict[str, Any], out: str | Path, size: tuple[int, int] = (640, 
         writer = None
         try:
             for bcfg in configs:
-                sub = _Subfolder(folder, config_mod.body_kind(bcfg).name)
+                sub = _Subfolder(folder, config_mod.typed(bcfg).kind.name)
                 table = open(sub.file("episode.csv"), "w", newline="")  # noqa: SIM115
                 trace = open(sub.file("trace.jsonl"), "w")  # noqa: SIM115
                 sinks += [table, trace]
@@ -117,9 +119,9 @@ def compare(cfg: dict[str, Any], out: str | Path, size: tuple[int, int] = (640, 
             clocked = (timed or [ep for ep, _ in episodes])[-1]  # whose time the clock runs on
             length = clocked.body.tick_seconds
             hold = HOLD_SECONDS * clock.ticks_per_video_second(length)
-            panels = [Panel(ep, size, config_mod.camera(ep.config), rec["quality"],
-                            hold_ticks=hold, chain=True) for ep, _ in episodes]
-            writer = VideoWriter(folder.file(VIDEO_NAME), (2 * size[0], size[1]), rec["fps"])
+            panels = [Panel(ep, size, ep.run.camera, rec.quality, hold_ticks=hold, chain=True)
+                      for ep, _ in episodes]
+            writer = VideoWriter(folder.file(VIDEO_NAME), (2 * size[0], size[1]), rec.fps)
             poster = (clock.frames(cfg["ticks"], length) // 2, Path(folder.file(POSTER_NAME)))
             start = [clocked.body.time]
 

@@ -68,23 +68,23 @@ def run(cfg: dict[str, Any], out: str | Path, recorders: Sequence[Recorder] = ()
 
 def recorders_for(cfg: dict[str, Any]) -> list[Recorder]:
     """The video and rerun recorders a configuration asks for (imported only when asked)."""
-    rec = cfg["record"]
+    run = config_mod.typed(cfg)
+    rec = run.record
     out: list[Recorder] = []
     video = None
-    if rec["video"]:
+    if rec.video:
         from embodied_pet.record.video_recorder import VideoRecorder
 
-        stretch = rec["video_ticks"]
-        video = VideoRecorder(camera=config_mod.camera(cfg), size=tuple(rec["size"]), fps=rec["fps"],
-                              every=rec["video_every"], quality=rec["quality"],
-                              speed=rec["speed"], ticks=tuple(stretch) if stretch else None)
+        video = VideoRecorder(camera=run.camera, size=rec.size, fps=rec.fps,
+                              every=rec.video_every, quality=rec.quality, speed=rec.speed,
+                              ticks=rec.video_ticks)
         out.append(video)
-    if rec["rerun"]:
+    if rec.rerun:
         from embodied_pet.record.rerun_log import RerunRecorder
 
-        frames = video.latest_frame if (video is not None and rec["rerun_images"]) else None
-        every = rec["video_every"]  # an image on ticks the video rendered, about every 10 ticks
-        out.append(RerunRecorder(images=rec["rerun_images"], frame_source=frames,
+        frames = video.latest_frame if (video is not None and rec.rerun_images) else None
+        every = rec.video_every  # an image on ticks the video rendered, about every 10 ticks
+        out.append(RerunRecorder(images=rec.rerun_images, frame_source=frames,
                                  image_every=every * max(1, round(10 / every))))
     return out
 

@@ -1,12 +1,11 @@
 """The configuration's recording options are the ones the recorders and the views implement."""
 
 from embodied_pet import config, gl
-from embodied_pet.bodies import contract, registry
-from embodied_pet.bodies.mujoco import view
+from embodied_pet.bodies import contract, registry, rendering
 
 
 def test_config_qualities_are_every_views_render_presets():
-    assert config.QUALITIES == contract.QUALITIES == tuple(view.QUALITIES)
+    assert config.QUALITIES == contract.QUALITIES == tuple(rendering.QUALITIES)
 
 
 def test_config_gl_backends_are_the_selectable_ones():

@@ -214,14 +214,14 @@ def mujoco_physics():
 
 
 def test_mujoco_frames_reject_an_unknown_camera_listing_the_model_cameras(mujoco_physics) -> None:
-    from embodied_pet.bodies.mujoco.view import MujocoFrames
+    from embodied_pet.bodies.rendering import MujocoFrames
 
     with pytest.raises(ValueError, match="'overview', 'chase', 'follow'.*'top'"):
         MujocoFrames(mujoco_physics, SIZE, camera="top")
 
 
 def test_mujoco_frames_reject_a_size_beyond_the_offscreen_buffer(mujoco_physics) -> None:
-    from embodied_pet.bodies.mujoco.view import MujocoFrames
+    from embodied_pet.bodies.rendering import MujocoFrames
 
     with pytest.raises(ValueError, match="2560x1440.*1920x1080"):
         MujocoFrames(mujoco_physics, (2560, 1440))
@@ -230,7 +230,7 @@ def test_mujoco_frames_reject_a_size_beyond_the_offscreen_buffer(mujoco_physics)
 def test_mujoco_frames_need_a_headless_backend(mujoco_physics,
                                                monkeypatch: pytest.MonkeyPatch) -> None:
     from embodied_pet import gl
-    from embodied_pet.bodies.mujoco.view import MujocoFrames
+    from embodied_pet.bodies.rendering import MujocoFrames
 
     monkeypatch.setattr(gl, "imported_backend", lambda: "glfw")
     with pytest.raises(gl.GLBackendError, match="'glfw'.*gl.select\\(\\) before importing mujoco"):

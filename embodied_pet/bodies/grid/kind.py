@@ -25,4 +25,4 @@ def view(body: Body) -> BodyView:
 KIND = BodyKind(
     name="grid", make=make, settings=GridSettings, rooms=tuple(LAYOUTS), default_room="open",
     room_field="layout", view=view,
-    summary="the paper's pet in its 2D room of cells (the paper's rates; layouts open, wall)")
+    summary="the paper's pet in its 2D room of cells, with the paper's need rates")

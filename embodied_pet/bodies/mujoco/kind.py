@@ -62,5 +62,5 @@ def check(settings: MujocoSettings, ticks: int) -> None:
 KIND = BodyKind(
     name="mujoco", make=make, settings=MujocoSettings, rooms=tuple(ROOM_VARIANTS),
     default_room="default", view=view, cameras=CAMERAS, gl=True, check=check,
-    faults=tuple(FAULTS),
+    faults=tuple(FAULTS), watchdog_field="watchdog",
     summary="the wheeled pet in MuJoCo: battery as hunger, odor at its nose, docks and a ball")

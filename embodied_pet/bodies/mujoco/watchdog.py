@@ -53,7 +53,7 @@ def inspect(body: Any) -> list[Violation]:
     if upright < UPRIGHT_MIN:
         out.append(Violation("tipped_over", "pet", upright,
                              f"the pet tipped over (upright {upright:.2f}, below "
-                             f"{UPRIGHT_MIN}) {at}"))
+                             f"{UPRIGHT_MIN}) {at}", ends_episode=True))
     if body.battery.soc <= 0.0:
         out.append(Violation("battery_empty", "pet", 0.0,
                              f"the pet's battery is empty {at}: its motors stop", stops=False))

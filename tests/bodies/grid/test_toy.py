@@ -33,7 +33,7 @@ def test_after_a_hop_the_pet_can_always_step_onto_the_toy():
 def _play_figures(seed: int) -> tuple[float, int]:
     """(playing ticks / play-active ticks, longest stretch of play active without playing)."""
     cfg = config.validate({**config.defaults(), "body": "grid", "seed": seed,
-                           "trace_detail": False})
+                           "trace": "summary"})
     ep = runner.build(cfg)
     for _ in range(cfg["ticks"]):
         runner.step(ep)
