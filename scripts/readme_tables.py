@@ -24,8 +24,9 @@ def bodies_table() -> str:
     def code(items: tuple[str, ...]) -> str:
         return ", ".join(f"`{i}`" for i in items) if items else "none"
 
-    rows = ["| `--body` | what it is | rooms (`--room`; the first is `default`) | cameras "
-            "(`--camera`) | faults (`--fault`) |", "|---|---|---|---|---|"]
+    header = ("| `--body` | what it is | rooms (`--room`; the first is `default`) | cameras "
+              "(`--camera`) | faults (`--fault`) |")
+    rows = [header, "|---|---|---|---|---|"]
     for kind in registry.kinds():
         rooms = (kind.default_room, *(r for r in kind.rooms if r != kind.default_room))
         rows.append(f"| `{kind.name}` | {kind.summary} | {code(rooms)} | {code(kind.cameras)} | "
@@ -35,7 +36,7 @@ def bodies_table() -> str:
 
 def rewritten(text: str) -> str:
     """``text`` with the table between the markers made anew."""
-    pattern = re.compile(re.escape(BEGIN) + r".*?" + re.escape(END), re.S)
+    pattern = re.compile(re.escape(BEGIN) + r".*?" + re.escape(END), re.DOTALL)
     if not pattern.search(text):
         raise SystemExit(f"readme_tables: {README} has no {BEGIN} ... {END} block")
     return pattern.sub(lambda _: f"{BEGIN}\n{bodies_table()}\n{END}", text)
