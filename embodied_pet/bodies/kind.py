@@ -111,7 +111,3 @@ class BodyKind:
         if room == DEFAULT_ROOM:
             return self.default_room
         return room if room in self.rooms else None
-
-    def build(self, section: Mapping[str, Any], seed: int) -> Body:
-        """A body from a config section and a seed."""
-        return self.make(self.parse(section), seed)

@@ -34,11 +34,8 @@ from embodied_pet.config.run import (
     RunConfig,
     arbiter_fields,
     body_kind,
-    body_settings,
-    camera,
     defaults,
     library,
-    policies,
     typed,
     validate,
 )
@@ -48,7 +45,7 @@ from embodied_pet.libraries import DEFAULT_LIBRARY, load_library
 __all__ = [
     "DEFAULTS", "DEFAULT_LIBRARY", "GL_BACKENDS", "MAX_FPS", "MAX_SEED", "MAX_SIZE", "MAX_SPEED",
     "MAX_TICKS", "MIN_FPS", "MIN_SIZE", "MIN_SPEED", "QUALITIES", "TRACE_MODES", "ConfigError",
-    "Options", "RecordSettings", "RunConfig", "arbiter_fields", "body_kind", "body_settings",
-    "camera", "defaults", "library", "load", "load_library", "merge", "pair_config", "policies",
-    "read", "resolve", "run_config", "typed", "validate",
+    "Options", "RecordSettings", "RunConfig", "arbiter_fields", "body_kind", "defaults", "library",
+    "load", "load_library", "merge", "pair_config", "read", "resolve", "run_config", "typed",
+    "validate",
 ]

@@ -112,7 +112,9 @@ class RunConfig:
     @property
     def camera(self) -> str:
         """The video camera: ``record.camera``, else the body's first (empty: it has none)."""
-        return _camera(self.record.camera, self.kind)
+        if self.record.camera is not None:
+            return self.record.camera
+        return self.kind.cameras[0] if self.kind.cameras else ""
 
     @property
     def policies(self) -> tuple[TriggerPolicy, ...]:
@@ -212,29 +214,9 @@ def body_kind(cfg: Mapping[str, Any]) -> BodyKind:
     return registry.get(cfg["body"])
 
 
-def body_settings(cfg: Mapping[str, Any]) -> Settings:
-    """The validated settings of the configuration's body (its section)."""
-    kind = body_kind(cfg)
-    return kind.parse(cfg[kind.name])
-
-
-def camera(cfg: Mapping[str, Any]) -> str:
-    """The video camera: ``record.camera``, else the body's first (empty: it has none)."""
-    return _camera(cfg["record"]["camera"], body_kind(cfg))
-
-
-def _camera(chosen: str | None, kind: BodyKind) -> str:
-    return chosen if chosen is not None else (kind.cameras[0] if kind.cameras else "")
-
-
 def library(cfg: Mapping[str, Any]) -> StepLibrary:
     """The step library a configuration names (``library``: ``module:attr`` or a file path)."""
     return load_library(cfg.get("library", DEFAULT_LIBRARY))
-
-
-def policies(cfg: Mapping[str, Any]) -> tuple[TriggerPolicy, ...]:
-    """The arbiter's policies (the library's, with the configured levels) by priority."""
-    return _policies(cfg["arbiter"], library(cfg))
 
 
 def _policies(arb: Mapping[str, Any], lib: StepLibrary) -> tuple[TriggerPolicy, ...]:

@@ -81,7 +81,7 @@ class PolicyEpisode:
 
 def on_thresholds(cfg: Mapping[str, Any]) -> dict[str, float]:
     """Each need's on-threshold: where its process triggers (the arbiter's, as configured)."""
-    return {p.need: p.on_above for p in config_mod.policies(dict(cfg))}
+    return {p.need: p.on_above for p in config_mod.typed(cfg).policies}
 
 
 def play_policies(policies: Sequence[str], body: str, seeds: Sequence[int], ticks: int,

@@ -34,11 +34,12 @@ import rerun as rr
 import rerun.blueprint as rrb
 from rerun.components import FillMode, InterpolationMode
 
+from embodied_pet.bodies.contract import Folder
 from embodied_pet.bodies.scene import Scene
 from embodied_pet.colours import need_colour
 from embodied_pet.record.disk import write_failure
 from embodied_pet.record.explain import event_text
-from embodied_pet.record.watch import Folder, Watched
+from embodied_pet.record.watch import Watched
 
 APPLICATION_ID = "embodied_pet"
 FrameSource = Callable[[], np.ndarray | None]

@@ -14,14 +14,14 @@ from pathlib import Path
 
 import numpy as np
 
-from embodied_pet.bodies.contract import QUALITIES, FrameSource
+from embodied_pet.bodies.contract import QUALITIES, Folder, FrameSource
 from embodied_pet.colours import activity_colours
 from embodied_pet.errors import check_one_of
 from embodied_pet.record.explain import HOLD_SECONDS, Explainer
 from embodied_pet.record.frame_clock import FrameClock
 from embodied_pet.record.hud import HudState, draw_hud, layout
 from embodied_pet.record.video import VideoWriter, check_encoder, check_size
-from embodied_pet.record.watch import Folder, Watched
+from embodied_pet.record.watch import Watched
 
 VIDEO_NAME = "video.mp4"
 POSTER_NAME = "poster.png"

@@ -1,16 +1,16 @@
 """What a recorder watches: the episode as it runs, and the folder its files go to.
 
 The runner's ``Episode`` is one :class:`Watched`; a recorder (video, rerun) is a
-:class:`Recorder`. Protocols, so that recorders know the episode only by what they read.
+:class:`Recorder`, writing into a run folder's staging area (a ``Folder``). Protocols, so that
+recorders know the episode only by what they read.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any, Protocol
 
-from embodied_pet.bodies.contract import Body, BodyView
+from embodied_pet.bodies.contract import Body, BodyView, Folder
 from embodied_pet.core.agent import Agent
 from embodied_pet.core.library import StepLibrary
 from embodied_pet.core.trace import Trace
@@ -56,12 +56,6 @@ class Watched(Protocol):
             ConfigError: the body has no view (it cannot be filmed or recorded).
         """
         ...
-
-
-class Folder(Protocol):
-    """A run folder's staging area: where a recorder's files go until the run succeeds."""
-
-    def file(self, name: str) -> Path: ...
 
 
 class Recorder(Protocol):

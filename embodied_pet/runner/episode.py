@@ -5,7 +5,7 @@ from __future__ import annotations
 import functools
 import platform
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
 
@@ -37,6 +37,7 @@ class Episode:
     trace: Trace
     table: EpisodeTable
     folder: Path | None = None
+    _view: BodyView | None = field(default=None, init=False, repr=False)
 
     @property
     def body_name(self) -> str:
@@ -49,13 +50,12 @@ class Episode:
         Raises:
             ConfigError: the body has no view: it cannot be filmed or recorded.
         """
-        made = self.__dict__.get("_view")
-        if made is None:
+        if self._view is None:
             if self.kind.view is None:
                 raise ConfigError(f"the {self.kind.name} body has no view, so it has no video "
                                   "or recording; run it with --no-video --no-rerun")
-            made = self.__dict__["_view"] = self.kind.view(self.body)
-        return made
+            self._view = self.kind.view(self.body)
+        return self._view
 
     @property
     def needs(self) -> tuple[str, ...]:
@@ -117,9 +117,10 @@ def make_agent(cfg: dict[str, Any], library: StepLibrary, body: core_primitives.
         derived: the agent updates the library's derived needs; False when someone else does
             (an environment, whose observation carries them).
     """
-    arbiter = Arbiter(config_mod.policies(cfg), trace)
+    run = config_mod.typed(cfg)
+    arbiter = Arbiter(run.policies, trace)
     return Agent(body, library.make_processes(), arbiter, trace,
-                 Tolerance(heading_deg=cfg["heading_tolerance_deg"]),
+                 Tolerance(heading_deg=run.heading_tolerance_deg),
                  library.derived_needs if derived else ())
 
 

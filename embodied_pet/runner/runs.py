@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from embodied_pet import config as config_mod
+from embodied_pet.bodies.contract import Folder
 from embodied_pet.record.watch import Recorder
 from embodied_pet.runner.episode import Episode, build, failure, resolved_config, step
 from embodied_pet.runner.folder import RunFolder
@@ -89,11 +90,9 @@ def recorders_for(cfg: dict[str, Any]) -> list[Recorder]:
     return out
 
 
-class ArtifactFolder(Protocol):
+class ArtifactFolder(Folder, Protocol):
     """Where an episode's files go: a run folder, or one body's part of a side-by-side pair."""
 
-    def file(self, name: str) -> Path: ...
-    def write_text(self, name: str, text: str) -> Path: ...
     def write_json(self, name: str, data: Any) -> Path: ...
 
 
