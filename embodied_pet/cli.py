@@ -1,5 +1,6 @@
-"""The ``embodied-pet`` command: ``run`` an episode (the default), ``explain`` a step library's
-process paths, or ``validate`` a step library over bodies, rooms and seeds."""
+"""The ``embodied-pet`` command: ``run`` an episode, ``compare`` two bodies side by side,
+``explain`` a step library's process paths, or ``validate`` a step library over bodies, rooms
+and seeds. With no arguments it prints this usage; options alone are ``run``'s."""
 
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, NoReturn
 
+from embodied_pet import __version__
 from embodied_pet import config as config_mod
 from embodied_pet.bodies import registry
 from embodied_pet.bodies.kind import BodyKind
@@ -128,7 +130,10 @@ def _add_debug(p: argparse.ArgumentParser) -> None:
 
 
 def parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="embodied-pet", description=__doc__)
+    p = _Parser(prog="embodied-pet", description=__doc__,
+                epilog="'embodied-pet run' runs the showcase: the MuJoCo pet, 2000 ticks, with "
+                       "video and a rerun recording (about a minute on 2 cores)")
+    p.add_argument("--version", action="version", version=f"embodied-pet {__version__}")
     sub = p.add_subparsers(dest="command", parser_class=_Parser)
     _add_run_options(sub.add_parser("run", help="run an episode and write its run folder"))
     explain = sub.add_parser("explain", help="print the library's process paths (steps, goals, "
@@ -365,8 +370,11 @@ def _unexpected(exc: BaseException) -> int:
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit code (see :mod:`embodied_pet.errors`)."""
     argv = sys.argv[1:] if argv is None else argv
-    if not argv or argv[0].startswith("-") and argv[0] not in ("-h", "--help"):
-        argv = ["run", *argv]
+    if not argv:  # the usage, not a two-minute showcase: that is `embodied-pet run`
+        parser().print_help()
+        return 0
+    if argv[0].startswith("-") and argv[0] not in ("-h", "--help", "--version"):
+        argv = ["run", *argv]  # options alone are run's
     args = parser().parse_args(argv)
     logging.getLogger("absl").setLevel(logging.ERROR)  # dm_control.mjcf's parser warnings
     commands = {"explain": _explain, "validate": _validate, "run": _run, "compare": _compare}

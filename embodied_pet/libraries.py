@@ -13,6 +13,16 @@ DEFAULT_LIBRARY = "embodied_pet.skills.pet:LIBRARY"
 """The paper's pet, the library every command uses unless told otherwise."""
 
 
+def canonical(name: str) -> str:
+    """``name`` as a configuration stores it (a library file's path made absolute)."""
+    return plugins.canonical(name, "LIBRARY")
+
+
+def source(name: str) -> dict[str, str] | None:
+    """The file a loaded library comes from and its SHA-256 (see :func:`plugins.source`)."""
+    return plugins.source(name, "LIBRARY")
+
+
 def load_library(name: str) -> StepLibrary:
     """The :class:`StepLibrary` that ``name`` points to.
 

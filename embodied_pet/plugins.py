@@ -35,6 +35,42 @@ def split(name: str, default_attr: str) -> tuple[str, str]:
     return where, attr or default_attr
 
 
+def canonical(name: str, default_attr: str) -> str:
+    """``name`` as a configuration stores it: a plug-in file's or folder's path made absolute
+    (so that a worker, or a later run, in another folder finds it), anything else as it is."""
+    if not isinstance(name, str):
+        return name
+    where, attr = split(name, default_attr)
+    if not is_file_spec(where):
+        return name
+    return f"{Path(where).expanduser().resolve()}:{attr}"
+
+
+def source(name: str, default_attr: str) -> dict[str, str] | None:
+    """The file a loaded plug-in's object comes from and its content's SHA-256 (``path``,
+    ``sha256``), to tell later whether it changed; None when there is no such file."""
+    where, _ = split(name, default_attr)
+    if is_file_spec(where):
+        path = Path(where).expanduser().resolve()
+        path = path / "__init__.py" if path.is_dir() else path
+    else:
+        module = sys.modules.get(where)
+        found = getattr(module, "__file__", None)
+        if found is None:
+            return None
+        path = Path(found)
+    try:
+        digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError:
+        return None
+    return {"path": str(path), "sha256": digest}
+
+
+def loaded(kind: type[T]) -> list[T]:
+    """The plug-ins of type ``kind`` loaded in this process so far."""
+    return [v for v in _LOADED.values() if isinstance(v, kind)]
+
+
 def load(name: str, what: str, kind: type[T], default_attr: str) -> T:
     """The object of type ``kind`` that ``name`` points to.
 
@@ -62,8 +98,8 @@ def load(name: str, what: str, kind: type[T], default_attr: str) -> T:
                           + (f"; its {kind.__name__} objects: {named}" if named else
                              f"; it defines no {kind.__name__}"))
     if not isinstance(found, kind):
-        raise ConfigError(f"{what} {name!r} is a {type(found).__name__}, not a {kind.__name__} "
-                          f"({label})")
+        raise ConfigError(f"{what} {name!r} is of type {type(found).__name__}, not a "
+                          f"{kind.__name__} ({label})")
     _LOADED[(what, name)] = found
     return found
 

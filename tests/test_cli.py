@@ -4,6 +4,7 @@ import json
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -38,7 +39,6 @@ def test_a_grid_run_writes_every_artifact(tmp_path):
     (["--layout", "maze"], "grid.layout"),
     (["--play-off", "1.5"], "play_off"),
     (["--size", "650x480"], "multiples of 16"),
-    (["--camera", "ceiling"], "record.camera"),
     (["--video-every", "0"], "video_every"),
     (["--quality", "ultra"], "record.quality"),
     (["--room", "blocked"], "--room (of the grid body) must be one of ['default', 'open', 'wall']"),
@@ -165,3 +165,66 @@ def test_a_compare_clip_past_the_run_exits_2_before_any_work(tmp_path):
     res = cli("compare", "--ticks", "30", "--video-ticks", "20:40", "--out", str(tmp_path / "c"))
     assert res.returncode == 2 and "video_ticks 20:40 ends after the run" in res.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_bare_command_prints_the_usage_and_runs_nothing(tmp_path):
+    res = cli(cwd=tmp_path)
+    assert res.returncode == 0 and res.stdout.startswith("usage: embodied-pet")
+    assert all(c in res.stdout for c in ("run", "compare", "explain", "validate"))
+    assert not (tmp_path / "runs").exists()  # no showcase started
+
+
+def test_version_prints_the_packages_version():
+    from embodied_pet import __version__
+
+    res = cli("--version")
+    assert res.returncode == 0 and res.stdout.strip() == f"embodied-pet {__version__}"
+
+
+def test_a_library_files_run_reruns_from_another_folder_and_refuses_a_changed_file(tmp_path):
+    lib = tmp_path / "libs" / "mine.py"
+    lib.parent.mkdir()
+    lib.write_text((Path(__file__).parents[1] / "examples" / "explorer.py").read_text())
+    first = tmp_path / "a"
+    first.mkdir()
+    res = cli("run", "--body", "grid", "--ticks", "120", "--library", "../libs/mine.py",
+              "--no-video", "--no-rerun", "--quiet", "--out", "run", cwd=first)
+    assert res.returncode == 0, res.stderr
+    saved = json.loads((first / "run" / "config.json").read_text())
+    assert saved["config"]["library"] == f"{lib}:LIBRARY"
+    assert saved["library_source"]["path"] == str(lib)
+    assert set(saved["versions"]) >= {"embodied_pet", "python", "mujoco", "dm-control", "numpy",
+                                      "rerun-sdk", "gymnasium"}
+    again = cli("run", "--config", str(first / "run" / "config.json"), "--out",
+                str(tmp_path / "b"), "--no-video", "--no-rerun", "--quiet", cwd=tmp_path / "libs")
+    assert again.returncode == 0, again.stderr
+    assert (tmp_path / "b" / "episode.csv").read_bytes() == \
+        (first / "run" / "episode.csv").read_bytes()
+    lib.write_text(lib.read_text() + "\n# changed\n")
+    changed = cli("run", "--config", str(first / "run" / "config.json"), "--out",
+                  str(tmp_path / "c"), "--no-video", "--no-rerun", "--quiet")
+    assert changed.returncode == 2 and "has changed" in changed.stderr and str(lib) in \
+        changed.stderr and len(changed.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "c").exists()
+    chosen = cli("run", "--config", str(first / "run" / "config.json"), "--library", str(lib),
+                 "--out", str(tmp_path / "d"), "--no-video", "--no-rerun", "--quiet")
+    assert chosen.returncode == 0, chosen.stderr  # --library: the file as it is now
+
+
+def test_a_camera_is_the_mujoco_pets_and_the_grid_which_has_none_ignores_it(tmp_path):
+    bad = cli("run", "--body", "mujoco", "--camera", "ceiling", "--out", str(tmp_path / "m"))
+    assert bad.returncode == 2 and "record.camera (a camera of the mujoco body)" in bad.stderr
+    assert "'ceiling'" in bad.stderr and not (tmp_path / "m").exists()
+    grid = cli("run", "--body", "grid", "--camera", "overview", "--ticks", "5", "--no-video",
+               "--no-rerun", "--quiet", "--out", str(tmp_path / "g"))
+    assert grid.returncode == 0, grid.stderr  # as before: a grid run's config.json says overview
+
+
+def test_compare_puts_exactly_two_different_bodies_side_by_side(tmp_path):
+    for bodies in ("grid,mujoco,grid", "grid", "grid,grid"):
+        res = cli("compare", "--bodies", bodies, "--ticks", "5", "--out", str(tmp_path / "c"))
+        assert res.returncode == 2 and "two different bodies" in res.stderr, (bodies, res.stderr)
+    both = cli("compare", "--room", "wall", "--layout", "open", "--ticks", "5", "--out",
+               str(tmp_path / "c"))
+    assert both.returncode == 2 and "as --room or as --layout, not both" in both.stderr
+    assert not (tmp_path / "c").exists()

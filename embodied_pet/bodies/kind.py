@@ -7,23 +7,26 @@ A body written outside the package is a :class:`BodyKind` too, found with
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Any, Generic, Protocol, Self, TypeVar
 
 from embodied_pet.bodies.contract import Body, BodyView
-from embodied_pet.errors import ConfigError
+from embodied_pet.errors import ConfigError, check_one_of
 
 DEFAULT_ROOM = "default"
 """Names every body's default room (the grid's ``open`` layout, the MuJoCo ``default`` room)."""
 
+CONFIG_FIELDS = ("body", "ticks", "seed", "library", "arbiter", "heading_tolerance_deg", "trace",
+                 "record")
+"""The run configuration's own top-level fields: no body may take one of them as its name (a
+body's name is its configuration section's)."""
+
 
 class Settings(Protocol):
-    """A body's settings: plain data with the defaults as field defaults, validated when built.
-
-    The type also has ``from_dict(section) -> Settings``, which raises ConfigError for an
-    unknown field or a bad value, naming it.
-    """
+    """A body's settings: plain data with the defaults as field defaults, validated when built
+    (a frozen dataclass; see :func:`check_fields` for ``from_dict``)."""
 
     @property
     def tick_seconds(self) -> float:
@@ -34,14 +37,35 @@ class Settings(Protocol):
         """JSON-able fields, as ``from_dict`` reads them (a run's ``config.json``)."""
         ...
 
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> Self:
+        """Settings from a config section.
+
+        Raises:
+            ConfigError: an unknown field or a bad value, naming it.
+        """
+        ...
+
+
+S = TypeVar("S", bound=Settings)
+
+
+def check_fields(cls: type, data: Mapping[str, Any], section: str) -> None:
+    """Refuse the fields of ``data`` that the dataclass ``cls`` lacks, naming them and the
+    valid ones (``section``: the config section's name, for the message)."""
+    known = [f.name for f in dataclasses.fields(cls)]
+    unknown = sorted(set(data) - set(known))
+    if unknown:
+        raise ConfigError(f"unknown {section} fields {unknown}; valid fields: {sorted(known)}")
+
 
 @dataclass(frozen=True)
-class BodyKind:
+class BodyKind(Generic[S]):
     """One kind of body.
 
     Attributes:
         name: the body's name (``--body``) and the name of its section of the run
-            configuration (its settings' fields).
+            configuration (its settings' fields); not one of :data:`CONFIG_FIELDS`.
         make: ``make(settings, seed)`` builds a body.
         settings: the settings type: ``settings()`` gives the defaults and
             ``settings.from_dict(section)`` the validated settings of a config section.
@@ -59,35 +83,46 @@ class BodyKind:
             watchdog stops the run; an environment sets it to ``report`` and ends or fails the
             episode itself (see ``Violation.ends_episode``). None: the body has no such switch.
         summary: one line on what it is (``--help``, the README's table of bodies).
+
+    Raises:
+        ValueError: a name that is not an identifier or is a run field, a default room that
+            is not one of its rooms, or a room field its settings lack.
     """
 
     name: str
-    make: Callable[[Any, int], Body]
-    settings: Any
+    make: Callable[[S, int], Body]
+    settings: type[S]
     rooms: tuple[str, ...]
     default_room: str
     room_field: str = "room"
     view: Callable[[Body], BodyView] | None = None
     cameras: tuple[str, ...] = ()
     gl: bool = False
-    check: Callable[[Any, int], None] | None = None
+    check: Callable[[S, int], None] | None = None
     faults: tuple[str, ...] = ()
     watchdog_field: str | None = None
     summary: str = ""
 
     def __post_init__(self) -> None:
-        if not self.name.isidentifier():
-            raise ValueError(f"a body's name must be an identifier (it names its config "
-                             f"section), got {self.name!r}")
+        if not self.name.isidentifier() or self.name in CONFIG_FIELDS:
+            raise ValueError(f"a body's name must be an identifier that names no run field "
+                             f"({', '.join(CONFIG_FIELDS)}): it names its config section; got "
+                             f"{self.name!r}")
         if self.default_room not in self.rooms:
             raise ValueError(f"body {self.name!r}: default_room {self.default_room!r} is not one "
                              f"of its rooms {list(self.rooms)}")
+        fields = self.defaults()
+        for field, what in ((self.room_field, "room_field"),
+                            (self.watchdog_field, "watchdog_field")):
+            if field is not None and field not in fields:
+                raise ValueError(f"body {self.name!r}: its {what} {field!r} is not a field of "
+                                 f"its settings {sorted(fields)}")
 
     def defaults(self) -> dict[str, Any]:
         """The default fields of its config section."""
         return dict(self.settings().to_dict())
 
-    def parse(self, section: Mapping[str, Any]) -> Settings:
+    def parse(self, section: Mapping[str, Any]) -> S:
         """The validated settings of a config section.
 
         Raises:
@@ -96,7 +131,7 @@ class BodyKind:
         if not isinstance(section, Mapping):
             raise ConfigError(f"config field {self.name!r} must be an object, got {section!r}")
         try:
-            return self.settings.from_dict(dict(section))  # type: ignore[no-any-return]
+            return self.settings.from_dict(dict(section))
         except ConfigError:
             raise
         except (TypeError, ValueError) as exc:
@@ -111,3 +146,13 @@ class BodyKind:
         if room == DEFAULT_ROOM:
             return self.default_room
         return room if room in self.rooms else None
+
+    def place(self, cfg: dict[str, Any], room: str, option: str = "room") -> None:
+        """Set the room of this body's section of ``cfg`` (``room``: one of its rooms, or
+        ``default``).
+
+        Raises:
+            ConfigError: it has no such room, naming ``option`` and the choices.
+        """
+        check_one_of(f"{option} (of the {self.name} body)", room, self.room_choices())
+        cfg[self.name][self.room_field] = self.resolve_room(room)

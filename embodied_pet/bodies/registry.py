@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import importlib
 from collections.abc import Sequence
-from pathlib import Path
 
 from embodied_pet import plugins
 from embodied_pet.bodies.kind import DEFAULT_ROOM, BodyKind
@@ -60,11 +59,9 @@ def is_plugin(name: str) -> bool:
 def canonical(name: str) -> str:
     """``name`` as a configuration stores it: a plug-in file's or folder's path made absolute
     (so that a worker in another folder finds it), anything else as it is."""
-    if isinstance(name, str) and name not in BUILTIN and is_plugin(name):
-        where, attr = plugins.split(name, PLUGIN_ATTR)
-        if plugins.is_file_spec(where):
-            return f"{Path(where).expanduser().resolve()}:{attr}"
-    return name
+    if isinstance(name, str) and name in BUILTIN:
+        return name
+    return plugins.canonical(name, PLUGIN_ATTR)
 
 
 def get(name: str) -> BodyKind:
@@ -89,12 +86,22 @@ def get(name: str) -> BodyKind:
     return kind
 
 
-def get_all(specs: Sequence[str]) -> list[BodyKind]:
-    """The bodies ``specs`` name, each once; two of one name are refused."""
-    out: dict[str, BodyKind] = {}
+def get_all(specs: Sequence[str]) -> list[tuple[str, BodyKind]]:
+    """Each body ``specs`` name, once, with the first name given for it: (name, kind) pairs.
+
+    Raises:
+        ConfigError: a body that cannot be found, or two different bodies of one name.
+    """
+    out: dict[str, tuple[str, BodyKind]] = {}
     for spec in specs:
         kind = get(spec)
-        if kind.name in out and out[kind.name] is not kind:
+        if kind.name in out and out[kind.name][1] is not kind:
             raise ConfigError(f"two bodies are named {kind.name!r}; give each its own name")
-        out[kind.name] = kind
+        out.setdefault(kind.name, (spec, kind))
     return list(out.values())
+
+
+def loaded() -> list[BodyKind]:
+    """The built-in bodies and every plug-in body this process has loaded."""
+    plugs = [k for k in plugins.loaded(BodyKind) if k.name not in BUILTIN]
+    return [*kinds(), *dict.fromkeys(plugs)]

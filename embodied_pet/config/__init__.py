@@ -35,6 +35,7 @@ from embodied_pet.config.run import (
     arbiter_fields,
     body_kind,
     defaults,
+    for_body,
     library,
     typed,
     validate,
@@ -45,7 +46,7 @@ from embodied_pet.libraries import DEFAULT_LIBRARY, load_library
 __all__ = [
     "DEFAULTS", "DEFAULT_LIBRARY", "GL_BACKENDS", "MAX_FPS", "MAX_SEED", "MAX_SIZE", "MAX_SPEED",
     "MAX_TICKS", "MIN_FPS", "MIN_SIZE", "MIN_SPEED", "QUALITIES", "TRACE_MODES", "ConfigError",
-    "Options", "RecordSettings", "RunConfig", "arbiter_fields", "body_kind", "defaults", "library",
-    "load", "load_library", "merge", "pair_config", "read", "resolve", "run_config", "typed",
-    "validate",
+    "Options", "RecordSettings", "RunConfig", "arbiter_fields", "body_kind", "defaults",
+    "for_body", "library", "load", "load_library", "merge", "pair_config", "read", "resolve",
+    "run_config", "typed", "validate",
 ]

@@ -9,10 +9,14 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from embodied_pet import libraries
 from embodied_pet.bodies import registry
 from embodied_pet.config.run import TRACE_MODES, defaults
 from embodied_pet.errors import ConfigError
-from embodied_pet.libraries import DEFAULT_LIBRARY, load_library
+from embodied_pet.libraries import DEFAULT_LIBRARY
+
+LIBRARY_SOURCE = "_library_source"
+"""Where :func:`read` keeps a run's ``library_source`` for :func:`resolve` to check."""
 
 
 def merge(base: dict[str, Any], override: Mapping[str, Any], where: str = "") -> dict[str, Any]:
@@ -48,7 +52,10 @@ def read(path: str | Path) -> dict[str, Any]:
     if not isinstance(data, dict):
         raise ConfigError(f"config file {str(p)!r} must hold a JSON object, got {type(data).__name__}")
     if isinstance(data.get("config"), dict) and "versions" in data:
-        data = data["config"]  # a run's config.json: run it again
+        source = data.get("library_source")  # the library file the run ran
+        data = dict(data["config"])  # a run's config.json: run it again
+        if isinstance(source, dict):
+            data[LIBRARY_SOURCE] = source
     if "trace_detail" in data:  # the field's old name (true: full, false: summary)
         detail = data.pop("trace_detail")
         if not isinstance(detail, bool):
@@ -80,9 +87,29 @@ def resolve(config: Mapping[str, Any] | str | Path | None = None,
     if isinstance(config, (str, Path)):
         config = read(config)
     data = dict(config or {})
-    name = library_name or data.get("library") or DEFAULT_LIBRARY
+    ran = data.pop(LIBRARY_SOURCE, None)
+    name = libraries.canonical(library_name or data.get("library") or DEFAULT_LIBRARY)
+    if ran is not None and library_name is None:
+        _check_unchanged(name, ran)
     body = registry.canonical(body or data.get("body") or registry.DEFAULT_BODY)
     plugins = tuple(registry.get(b) for b in dict.fromkeys((body, data.get("body")))
                     if isinstance(b, str) and b not in registry.BUILTIN)
-    return merge(defaults(load_library(name) if isinstance(name, str) else None, plugins),
+    return merge(defaults(libraries.load_library(name) if isinstance(name, str) else None,
+                          plugins),
                  {**data, "library": name, "body": body})
+
+
+def _check_unchanged(name: str, ran: dict[str, str]) -> None:
+    """A run's library file must be the one it ran, or the run is not the same run.
+
+    Raises:
+        ConfigError: the file changed (or is gone), naming it and the way out.
+    """
+    libraries.load_library(name)
+    now = libraries.source(name)
+    if now is None or now.get("sha256") != ran.get("sha256"):
+        raise ConfigError(
+            f"the step library {name!r} is not the file the run ran: {ran.get('path')!r} "
+            + ("is gone" if now is None else f"has changed (sha256 {ran.get('sha256', '?')[:12]} "
+                                             f"then, {now['sha256'][:12]} now)")
+            + "; give --library to run it as it is now")

@@ -11,7 +11,7 @@ from embodied_pet.bodies import registry
 from embodied_pet.bodies.kind import BodyKind
 from embodied_pet.config.files import resolve
 from embodied_pet.config.run import body_kind, validate
-from embodied_pet.errors import ConfigError, check_one_of
+from embodied_pet.errors import ConfigError
 
 
 @dataclass(frozen=True)
@@ -69,7 +69,7 @@ def pair_config(opts: Options) -> dict[str, Any]:
     """The configuration two bodies (``opts.bodies``) share, each one's section in it (each
     body's configuration is validated when the pair is made: ``runner.pair.body_configs``)."""
     cfg = resolve(opts.config, opts.library, opts.body)
-    kinds = registry.get_all([registry.canonical(b) for b in opts.bodies])
+    kinds = [k for _, k in registry.get_all([registry.canonical(b) for b in opts.bodies])]
     for kind in kinds:
         cfg.setdefault(kind.name, kind.defaults())
     _apply(cfg, opts, kinds)
@@ -107,24 +107,17 @@ def _apply(cfg: dict[str, Any], opts: Options, kinds: list[BodyKind]) -> None:
         rec["video_ticks"] = parse_stretch(opts.video_ticks)
 
 
-def _set_room(cfg: dict[str, Any], kind: BodyKind, room: str) -> None:
-    """The body's room: one of its rooms, or ``default``."""
-    check_one_of(f"--room (of the {kind.name} body)", room, kind.room_choices())
-    cfg[kind.name][kind.room_field] = kind.resolve_room(room)
-
-
 def _set_rooms(cfg: dict[str, Any], kinds: list[BodyKind], room: str | None,
                layout: str | None) -> None:
     """``--room`` for the run's body (a pair: for each body that has it), then ``--layout``."""
+    owner = registry.builtin(registry.LAYOUT_BODY)
     if room is not None:
         having = [k for k in kinds if k.resolve_room(room) is not None]
+        if layout is not None and owner.name in [k.name for k in (having or kinds)]:
+            raise ConfigError(f"give the {owner.name}'s room as --room or as --layout, not both")
         for kind in (having if len(kinds) > 1 else []) or kinds[-1:]:
-            _set_room(cfg, kind, room)  # a room no body has: the last one's error
+            kind.place(cfg, room, "--room")  # a room no body has: the last one's error
     if layout is not None:
-        if room is not None and [k.name for k in kinds] == [registry.LAYOUT_BODY]:
-            raise ConfigError(f"give the {registry.LAYOUT_BODY}'s room as --room or as --layout, "
-                              "not both")
-        owner = registry.builtin(registry.LAYOUT_BODY)
         cfg[owner.name][owner.room_field] = layout
 
 

@@ -82,8 +82,9 @@ class RecordSettings:
                   and all(isinstance(v, int) and not isinstance(v, bool) for v in stretch)
                   and 0 <= stretch[0] < stretch[1] <= MAX_VIDEO_TICKS)
             if not ok:
+                shown = list(stretch) if isinstance(stretch, tuple) else stretch
                 raise ConfigError(f"record.video_ticks must be [A, B] with 0 <= A < B (the "
-                                  f"ticks A <= t < B), e.g. 40:60; got {stretch!r}")
+                                  f"ticks A <= t < B), e.g. 40:60; got {shown!r}")
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON form (lists for the pairs)."""

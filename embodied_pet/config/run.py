@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from embodied_pet.bodies import registry
-from embodied_pet.bodies.kind import BodyKind, Settings
+from embodied_pet.bodies.kind import CONFIG_FIELDS, BodyKind, Settings
 from embodied_pet.config.checks import integer, number
 from embodied_pet.config.record import RecordSettings
 from embodied_pet.core.arbiter import TriggerPolicy
@@ -28,8 +28,7 @@ TRACE_MODES = ("full", "summary", "off")
 MAX_TICKS = 10_000_000
 """The longest episode (about 58 days of simulated time at 0.5 s a tick)."""
 MAX_SEED = 2**32 - 1
-RUN_FIELDS = ("body", "ticks", "seed", "library", "arbiter", "heading_tolerance_deg", "trace",
-              "record")
+RUN_FIELDS = CONFIG_FIELDS
 
 DEFAULTS: dict[str, Any] = {
     "body": registry.DEFAULT_BODY,
@@ -112,9 +111,9 @@ class RunConfig:
     @property
     def camera(self) -> str:
         """The video camera: ``record.camera``, else the body's first (empty: it has none)."""
-        if self.record.camera is not None:
-            return self.record.camera
-        return self.kind.cameras[0] if self.kind.cameras else ""
+        if not self.kind.cameras:
+            return ""
+        return self.record.camera if self.record.camera is not None else self.kind.cameras[0]
 
     @property
     def policies(self) -> tuple[TriggerPolicy, ...]:
@@ -140,7 +139,7 @@ class RunConfig:
         number(cfg["heading_tolerance_deg"], "heading_tolerance_deg", 1.0, 89.0)
         check_one_of("trace", cfg["trace"], TRACE_MODES)
         sections: dict[str, Settings] = {}
-        for other in (*registry.kinds(), kind):  # every section a file may set
+        for other in (*registry.loaded(), kind):  # every section a file may set
             if other.name in cfg:
                 sections[other.name] = other.parse(cfg[other.name])
         unknown = sorted(set(cfg) - set(RUN_FIELDS) - set(sections))
@@ -185,10 +184,7 @@ def _arbiter(arb: Any, lib: StepLibrary) -> dict[str, float | None]:
 
 def _check_record(record: RecordSettings, kind: BodyKind, ticks: int) -> None:
     """What the record section asks of this body and run."""
-    if record.camera is not None:
-        if not kind.cameras:
-            raise ConfigError(f"record.camera: the {kind.name} body has no cameras (it draws "
-                              f"itself); got {record.camera!r}, give none")
+    if record.camera is not None and kind.cameras:  # a body without cameras draws itself
         check_one_of(f"record.camera (a camera of the {kind.name} body)", record.camera,
                      kind.cameras)
     stretch = record.video_ticks
@@ -196,6 +192,20 @@ def _check_record(record: RecordSettings, kind: BodyKind, ticks: int) -> None:
         raise ConfigError(f"record.video_ticks {stretch[0]}:{stretch[1]} ends after the run "
                           f"({ticks} ticks, the last is {ticks - 1}): give A < B <= {ticks}, "
                           "or more --ticks")
+
+
+def for_body(cfg: Mapping[str, Any], spec: str) -> dict[str, Any]:
+    """A copy of ``cfg`` for the body ``spec`` names: its section added (its defaults) where
+    ``cfg`` has none, the sections of other plug-in bodies left out, so that the configuration
+    stands on its own (a sweep's worker loads only the plug-in it runs)."""
+    kind = registry.get(spec)
+    out = copy.deepcopy(dict(cfg))
+    out["body"] = spec
+    out.setdefault(kind.name, kind.defaults())
+    for other in registry.loaded():
+        if other.name != kind.name and other.name not in registry.BUILTIN:
+            out.pop(other.name, None)
+    return out
 
 
 def typed(cfg: Mapping[str, Any]) -> RunConfig:

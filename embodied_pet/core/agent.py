@@ -61,11 +61,11 @@ class Agent:
         """Current need values."""
         return {n: self.need(n) for n in self.need_names}
 
-    @property
-    def activity(self) -> str:
-        """The body's activity, or the activity of the derived need served in the last tick when
-        the body reports no consummatory activity (it is only ``moving`` or ``idle``)."""
-        return self.derived.activity(getattr(self.body, "activity", ""))
+    def activity(self, body_activity: str) -> str:
+        """What the agent did in the last tick: the body's activity (what it reports), or the
+        activity of the derived need served in the last tick when the body reports no
+        consummatory activity (it is only ``moving`` or ``idle``)."""
+        return self.derived.activity(body_activity)
 
     def tick(self) -> None:
         """One agent tick; afterwards :attr:`path` is the step path that acted in it."""

@@ -48,7 +48,7 @@ def hud_state(episode: Watched, thresholds: Mapping[str, Sequence[float]] | None
     return HudState(needs={n: agent.need(n) for n in episode.needs},
                     thresholds=episode.thresholds if thresholds is None else thresholds,
                     active=active, step=agent.path, tick=tick, time=episode.body.time,
-                    activity=agent.activity,
+                    activity=agent.activity(episode.body.activity),
                     active_need=process.need if process is not None else None,
                     why=explainer.why(tick) if explainer is not None else "",
                     crossed=explainer.crossed(tick) if explainer is not None else {},

@@ -6,10 +6,12 @@ import functools
 import platform
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from importlib import metadata
 from pathlib import Path
 from typing import IO, Any
 
 from embodied_pet import config as config_mod
+from embodied_pet import libraries
 from embodied_pet.bodies.contract import Body, BodyView
 from embodied_pet.bodies.kind import BodyKind
 from embodied_pet.config import RunConfig
@@ -140,7 +142,7 @@ def step(ep: Episode) -> None:
     t = agent.tick_count
     agent.tick()
     ep.table.append(episode_row(t, ep.body, agent.need, ep.needs, agent.arbiter.active_process,
-                                ep.process_names, agent.activity, agent.path))
+                                ep.process_names, agent.activity(ep.body.activity), agent.path))
 
 
 def simulate(cfg: dict[str, Any]) -> Episode:
@@ -164,10 +166,27 @@ def failure(ep: Episode | None, exc: BaseException) -> dict[str, Any]:
     return info
 
 
-def resolved_config(ep: Episode) -> dict[str, Any]:
-    """The configuration as run, with the room (and its cell size) and the software versions."""
-    from embodied_pet import __version__
+VERSIONED = ("mujoco", "dm-control", "numpy", "rerun-sdk", "gymnasium")
+"""The distributions whose versions ``config.json`` records (with embodied_pet's and Python's)."""
 
+
+def resolved_config(ep: Episode) -> dict[str, Any]:
+    """The configuration as run, with the room (and its cell size), the step library's file
+    and its SHA-256 (a re-run checks it is the same), and the software versions."""
     room = {**ep.body.describe(), "cell": ep.body.figure_geometry()["cell"]}
     return {"config": ep.config, "seed": ep.config["seed"], "room": room,
-            "versions": {"embodied_pet": __version__, "python": platform.python_version()}}
+            "library_source": libraries.source(ep.config["library"]), "versions": versions()}
+
+
+def versions() -> dict[str, str | None]:
+    """embodied_pet's, Python's and :data:`VERSIONED`'s versions (None: not installed)."""
+    from embodied_pet import __version__
+
+    out: dict[str, str | None] = {"embodied_pet": __version__,
+                                  "python": platform.python_version()}
+    for dist in VERSIONED:
+        try:
+            out[dist] = metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            out[dist] = None
+    return out

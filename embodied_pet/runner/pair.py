@@ -10,7 +10,6 @@ bodies. Each body's episode files go to a folder named after the body, beside th
 
 from __future__ import annotations
 
-import copy
 import json
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -58,18 +57,13 @@ def body_configs(cfg: dict[str, Any], bodies: Sequence[str]) -> list[dict[str, A
     Raises:
         ConfigError: not two bodies, two of one name, or a field the body refuses.
     """
-    kinds = registry.get_all(bodies)
-    if len(kinds) != 2:
-        raise ConfigError(f"compare puts two bodies side by side, got {list(bodies)}: give "
-                          "two, e.g. grid,mujoco")
+    pairs = registry.get_all(bodies)
+    if len(bodies) != 2 or len(pairs) != 2:
+        raise ConfigError(f"compare puts two different bodies side by side, got {list(bodies)}: "
+                          "give two, e.g. grid,mujoco")
     out = []
-    for spec, kind in zip(dict.fromkeys(bodies), kinds, strict=True):
-        bcfg = copy.deepcopy(cfg)
-        bcfg["body"] = spec
-        bcfg.setdefault(kind.name, kind.defaults())
-        for other in kinds:  # the other plug-in's section is the other body's business
-            if other is not kind and other.name not in registry.BUILTIN:
-                bcfg.pop(other.name, None)
+    for spec, kind in pairs:
+        bcfg = config_mod.for_body(cfg, spec)
         if not kind.cameras:  # the camera is the other body's
             bcfg["record"]["camera"] = None
         out.append(config_mod.validate(bcfg))

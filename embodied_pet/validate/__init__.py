@@ -73,7 +73,7 @@ def _check_sweep(bodies: Sequence[str], rooms: Sequence[str], seeds: Sequence[in
             raise ConfigError(f"--bodies: unknown body {body!r}; valid bodies: "
                               f"{list(registry.names())} or a plug-in, 'module:attr' or "
                               "'path/to/file.py:attr'")
-    kinds = registry.get_all(bodies)
+    kinds = [kind for _, kind in registry.get_all(bodies)]
     known = {DEFAULT_ROOM} | {r for k in kinds for r in k.rooms}
     for room in rooms:
         if room not in known:

@@ -8,7 +8,6 @@ episode is a failed row, never a lost sweep.
 
 from __future__ import annotations
 
-import copy
 import json
 import time
 import traceback
@@ -16,7 +15,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from embodied_pet import metrics
+from embodied_pet import config, metrics
 from embodied_pet.bodies import registry
 from embodied_pet.bodies.kind import BodyKind
 
@@ -50,10 +49,9 @@ def job_config(base: dict[str, Any], kind: BodyKind, spec: str, room: str, seed:
         kind, spec: the body and how it was named (a registered name or a plug-in's).
         room: one of the body's rooms.
     """
-    cfg = copy.deepcopy(base)
-    cfg.update(body=spec, seed=seed, ticks=ticks)
-    cfg.setdefault(kind.name, kind.defaults())
-    cfg[kind.name][kind.room_field] = room
+    cfg = config.for_body(base, spec)
+    cfg.update(seed=seed, ticks=ticks)
+    kind.place(cfg, room)
     cfg["record"].update(video=False, rerun=False, rerun_images=False)
     return cfg
 
@@ -66,8 +64,7 @@ def make_jobs(base: dict[str, Any], bodies: Sequence[str], rooms: Sequence[str],
         bodies: registered names or plug-ins (``module:attr``, ``path/to/file.py:attr``).
     """
     jobs: list[Job] = []
-    specs = list(dict.fromkeys(registry.canonical(b) for b in bodies))
-    for spec, kind in zip(specs, registry.get_all(specs), strict=True):
+    for spec, kind in registry.get_all([registry.canonical(b) for b in bodies]):
         names = [r for r in (kind.resolve_room(room) for room in rooms) if r is not None]
         for room in dict.fromkeys(names):
             for seed in seeds:

@@ -220,17 +220,10 @@ class DiscBody:
 
     def _sample(self, noses: list[list[float]], sources: list[tuple[float, float]],
                 reach: float) -> tuple[list[float], list[float]]:
-        """(readings, concentrations) at the nose sites, with the sensor noise; a reading of a
-        concentration at or above saturation stays saturated."""
-        values = odor.concentration(noses, sources, reach, self.settings.odor_length)
-        noise, top = self.settings.odor_noise, odor.MAX_ODOR
-        if not noise:
-            return [min(top, v) for v in values], values
-        sensed = [max(0.0, v + e) for v, e in
-                  zip(values, (noise * self.rng.standard_normal(len(values))).tolist(),
-                      strict=True)]
-        return [top if v >= top else min(top, n) for v, n in zip(values, sensed, strict=True)], \
-            sensed
+        """(readings, concentrations) at the nose sites, with the sensor noise (the package's
+        :func:`odor.sample`: a reading of a saturated concentration stays saturated)."""
+        return odor.sample(noses, sources, reach, self.settings.odor_length,
+                           self.settings.odor_noise, self.rng)
 
     def _sense(self) -> None:
         noses = self._nose_points()

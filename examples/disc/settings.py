@@ -8,6 +8,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from embodied_pet.bodies.kind import check_fields
 from embodied_pet.errors import ConfigError, check_one_of
 
 
@@ -116,8 +117,5 @@ class DiscSettings:
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> DiscSettings:
         """Settings from a config section; an unknown field raises ConfigError naming it."""
-        known = [f.name for f in dataclasses.fields(cls)]
-        unknown = sorted(set(data) - set(known))
-        if unknown:
-            raise ConfigError(f"unknown disc fields {unknown}; valid fields: {sorted(known)}")
+        check_fields(cls, data, "disc")
         return cls(**data)

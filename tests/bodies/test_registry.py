@@ -50,7 +50,7 @@ def test_a_plug_in_body_loads_from_its_file_with_the_attribute_defaulting_to_bod
 
 @pytest.mark.parametrize("attr, says", [
     ("MISSING", "has no attribute 'MISSING'; its BodyKind objects: ['BODY', 'SHADOW']"),
-    ("NOT_A_BODY", "is a int, not a BodyKind"),
+    ("NOT_A_BODY", "is of type int, not a BodyKind"),
     ("SHADOW", "is named 'grid', the name of a built-in body"),
 ])
 def test_a_plug_in_that_is_not_a_body_of_its_own_is_refused_naming_why(attr, says):
@@ -134,3 +134,36 @@ def test_a_plug_in_is_a_gymnasium_env_that_passes_its_checker():
     env.reset(seed=3)
     assert env.render().shape == (240, 320, 3)
     env.close()
+
+
+def test_a_plug_in_body_may_not_be_named_after_a_run_field_nor_lack_its_room_field(tmp_path):
+    for name, extra, says in (("record", "", "names no run field"),
+                              ("fine", ", room_field='room'", "room_field 'room' is not a field")):
+        path = tmp_path / f"{name}.py"
+        path.write_text("from embodied_pet.bodies.grid import kind as grid\n"
+                        "from embodied_pet.bodies.kind import BodyKind\n"
+                        f"BODY = BodyKind(name={name!r}, make=grid.KIND.make, "
+                        "settings=grid.KIND.settings, rooms=grid.KIND.rooms, "
+                        f"default_room='open'{extra})\n")
+        res = cli("run", "--body", str(path), "--ticks", "5", "--no-video", "--no-rerun")
+        assert res.returncode == 2 and says in res.stderr, res.stderr
+        assert len(res.stderr.strip().splitlines()) == 1
+
+
+def test_a_plug_ins_run_configuration_runs_another_body(tmp_path):
+    run = tmp_path / "plug"
+    res = cli("run", "--body", str(PLUGIN), "--ticks", "20", "--no-video", "--no-rerun",
+              "--quiet", "--out", str(run))
+    assert res.returncode == 0, res.stderr
+    other = cli("run", "--config", str(run / "config.json"), "--body", "grid", "--out",
+                str(tmp_path / "grid"), "--no-video", "--no-rerun", "--quiet")
+    assert other.returncode == 0, other.stderr
+    assert (tmp_path / "grid" / "episode.csv").read_bytes() == (run / "episode.csv").read_bytes()
+
+
+def test_validate_names_a_plug_in_twice_and_runs_it_once(tmp_path):
+    from embodied_pet.validate import validate
+
+    report = validate(bodies=(str(PLUGIN), f"{PLUGIN}:BODY"), seeds=range(1), ticks=20,
+                      workers=1)
+    assert [j.body for j in report.jobs] == ["renamed"]

@@ -63,10 +63,10 @@ def test_the_activity_is_the_first_served_derived_needs_while_the_body_reports_n
     agent = agent_with(body, first, second)
     body.values["s_chg"] = Change(1)
     agent.tick()
-    assert agent.activity == "exploring"
+    assert agent.activity(body.activity) == "exploring"
     body.activity = "eating"  # the body's own consummatory activity wins
-    assert agent.activity == "eating"
+    assert agent.activity(body.activity) == "eating"
     body.activity = "moving"
     body.values["s_chg"] = Change(0)
     agent.tick()
-    assert agent.activity == "moving"
+    assert agent.activity(body.activity) == "moving"

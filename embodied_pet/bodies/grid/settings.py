@@ -10,6 +10,7 @@ from typing import Any
 
 from embodied_pet.bodies.grid.body import GridRates
 from embodied_pet.bodies.grid.world import LAYOUTS
+from embodied_pet.bodies.kind import check_fields
 from embodied_pet.errors import ConfigError, check_one_of
 
 RATE_FIELDS = ("hunger_per_move", "hunger_per_eating_tick", "play_per_idle_tick",
@@ -58,8 +59,5 @@ class GridSettings:
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> GridSettings:
         """Settings from a config section; unknown fields raise ConfigError naming the valid ones."""
-        known = [f.name for f in dataclasses.fields(cls)]
-        unknown = sorted(set(data) - set(known))
-        if unknown:
-            raise ConfigError(f"unknown grid fields {unknown}; valid fields: {sorted(known)}")
+        check_fields(cls, data, "grid")
         return cls(**data)

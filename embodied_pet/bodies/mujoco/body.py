@@ -278,21 +278,10 @@ class MujocoBody:
 
     def _sample(self, noses: list[list[float]], sources: list[tuple[float, float]],
                 reach: float, routes: list[list[float]]) -> tuple[list[float], list[float]]:
-        """(readings, concentrations) at the nose sites, both with the sensor noise.
-
-        The noise is on the concentrations (the direction comes from them); a reading of a
-        concentration at or above saturation stays saturated. ``routes``: each source's
-        routes round the obstacles (see :class:`odor.Obstacles`).
-        """
-        values = odor.concentration(noses, sources, reach, self.settings.odor_length,
-                                    self._obstacles, routes)
-        top = odor.MAX_ODOR
-        noise = self.odor_noise
-        if not noise:
-            return [min(top, v) for v in values], values
-        jitter = (noise * self.rng.standard_normal(len(values))).tolist()
-        sensed = [max(0.0, v + e) for v, e in zip(values, jitter)]
-        return [top if v >= top else min(top, n) for v, n in zip(values, sensed)], sensed
+        """(readings, concentrations) at the nose sites, with the sensor noise now (see
+        :func:`odor.sample`); ``routes``: each source's routes round the obstacles."""
+        return odor.sample(noses, sources, reach, self.settings.odor_length, self.odor_noise,
+                           self.rng, self._obstacles, routes)
 
     def _sense(self) -> None:
         noses = self.physics.nose_positions().tolist()

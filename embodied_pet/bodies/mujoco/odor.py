@@ -24,6 +24,7 @@ from __future__ import annotations
 import heapq
 import math
 from collections.abc import Iterable, Sequence
+from typing import Any
 
 MAX_ODOR = 0.5
 
@@ -179,6 +180,24 @@ def odor(points: Iterable[Point], sources: Sequence[Point], reach: float,
     """Readings at ``points`` for ``sources``: the concentration saturated at 0.5 (within ``reach``)."""
     return [min(MAX_ODOR, c)
             for c in concentration(points, sources, reach, length, obstacles, routes)]
+
+
+def sample(points: Sequence[Point], sources: Sequence[Point], reach: float, length: float,
+           noise: float, rng: Any, obstacles: Obstacles | None = None,
+           routes: Sequence[Sequence[float]] = ()) -> tuple[list[float], list[float]]:
+    """(readings, concentrations) at a nose's ``points``, both with the sensor noise.
+
+    The noise (standard deviation ``noise``, drawn from the numpy Generator ``rng``, one draw
+    per point) is on the concentrations, which the direction comes from; a reading of a
+    concentration at or above saturation stays saturated.
+    """
+    values = concentration(points, sources, reach, length, obstacles, routes)
+    top = MAX_ODOR
+    if not noise:
+        return [min(top, v) for v in values], values
+    jitter = (noise * rng.standard_normal(len(values))).tolist()
+    sensed = [max(0.0, v + e) for v, e in zip(values, jitter, strict=True)]
+    return [top if v >= top else min(top, n) for v, n in zip(values, sensed, strict=True)], sensed
 
 
 def gradient(points: Sequence[Point], values: Sequence[float]) -> tuple[float, float]:

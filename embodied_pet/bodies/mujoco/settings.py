@@ -7,9 +7,11 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from embodied_pet.bodies.kind import check_fields
 from embodied_pet.bodies.mujoco.battery import BatteryConfig
 from embodied_pet.bodies.mujoco.controller import ControllerConfig
 from embodied_pet.bodies.mujoco.faults import FAULTS
@@ -126,12 +128,9 @@ class MujocoSettings:
         return dataclasses.asdict(self)
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> MujocoSettings:
+    def from_dict(cls, data: Mapping[str, Any]) -> MujocoSettings:
         """Settings from a config section; unknown fields raise ConfigError naming the valid ones."""
-        known = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(data) - known)
-        if unknown:
-            raise ConfigError(f"unknown mujoco fields {unknown}; valid fields: {sorted(known)}")
+        check_fields(cls, data, "mujoco")
         _check_numbers(cls(), data, "mujoco.")
         values = dict(data)
         if isinstance(values.get("faults"), list):  # JSON: a list of [name, tick] lists
@@ -146,7 +145,7 @@ class MujocoSettings:
             raise ConfigError(str(exc)) from None
 
 
-def _check_numbers(defaults: object, data: dict[str, Any], where: str) -> None:
+def _check_numbers(defaults: object, data: Mapping[str, Any], where: str) -> None:
     """Every value whose default is a number must be one (an integer where the default is)."""
     for name, value in data.items():
         default = getattr(defaults, name, None)
