@@ -72,7 +72,29 @@ class Tolerance:
 
 @dataclass(frozen=True, slots=True)
 class Condition:
-    """A pair *source -> expected value*, used for goals and anticipations."""
+    """A pair *source -> expected value*, used for goals and anticipations.
+
+    The expected value has the type of what the source gives: an outcome of the primitive's
+    kind (``Condition("p2", Change(1))``, ``Condition("p1", Amplitude(0.5))``) or, for a need,
+    a level in [0, 1] (``Condition("hunger", 0.0)``). A condition alone does not know its
+    source's kind; the :class:`~embodied_pet.core.library.StepLibrary` that uses it does, and
+    when it is built it types a bare number the kind can take (``Condition("p2", 0)`` becomes
+    ``Condition("p2", Change(0))``) and refuses, naming the step, one that could never match (a
+    Change of 2, a Result of 0.5, an Amplitude of 0.7, a number for a Vector, an outcome of
+    another kind, a level outside [0, 1], ``Matches`` of a source of another kind, an unknown
+    source).
+
+    As an anticipation, a condition is checked in *every* iteration of its step, when the walk
+    reaches it, and it breaks (a conflict at that iteration) whenever it does not hold then;
+    what only holds in the end is a goal: the goal of a child step, which the anticipation on the
+    same source runs until it holds (see :class:`~embodied_pet.core.steps.Step`)::
+
+        # wrong: "will hold once at the food"        # right: REACH's goal is p1 is 0.5
+        Step("EAT", goal=Condition("hunger", 0.0),    Step("EAT", goal=Condition("hunger", 0.0),
+             anticipations=(...,                           anticipations=(
+                 Condition("p1", Amplitude(0.5))),             Condition("p1", Amplitude(0.5)),),
+             children=(S3,))                               children=(REACH,))
+    """
 
     source: str
     expected: Expected

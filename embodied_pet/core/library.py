@@ -4,22 +4,42 @@ A :class:`StepLibrary` declares the primitives it needs (Table I specs), its pro
 need answered by a process path of shared step objects) and the arbiter's trigger policies, by
 priority. Bodies know nothing of libraries: :meth:`StepLibrary.check` compares what a library
 needs with what a body provides and names the first thing missing.
+
+Every condition of a library (each step's goal and anticipations, each derived need's ``while_``)
+is checked against the primitive specs and the need names when the library is built, so that a
+condition that could never match is an error naming the step, not a silent run of conflicts:
+
+- a primitive's condition expects an outcome of the primitive's kind (Table I). A bare number
+  that the kind can type is typed: ``Condition("p2", 0)`` becomes ``Condition("p2", Change(0))``
+  for a Change primitive, ``0.5`` becomes ``Amplitude(0.5)``, ``1`` becomes ``Result(1)``; the
+  step then behaves exactly as if it had been written typed. A number a kind cannot take (a
+  Change of 2, a Result of 0.5, an Amplitude of 0.7, any number for a Vector) or an outcome of
+  another kind (``Condition("p1", Change(1))``) is refused;
+- a need's condition expects a level, a number in [0, 1] (an ``int`` becomes a ``float``);
+- ``Matches(x)`` needs ``x`` to be a source of the same kind, in an anticipation;
+  ``ASSIGNED`` is a child step's goal only;
+- an unknown source (neither a primitive of the library nor one of its needs) is refused.
+
+Typing a bare number replaces the condition in the step object itself (steps are definitions
+shared by every library that uses them; a typed condition is the same condition for each), and
+only when there is a bare number to type: a library written typed is left exactly as it is.
+Conditions a step composes at run time (:meth:`~embodied_pet.core.steps.Step.compose`) are the
+step's own code and are not checked.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 from embodied_pet.core.arbiter import TriggerPolicy
+from embodied_pet.core.conditions import Condition
+from embodied_pet.core.library_checks import LEVEL, Checker, LibraryError
 from embodied_pet.core.needs import DerivedNeed
 from embodied_pet.core.primitives import PrimitiveSpec
 from embodied_pet.core.process import Process
 from embodied_pet.core.steps import Step
-
-
-class LibraryError(ValueError):
-    """A step library is inconsistent, or a body cannot run it; the message names the symbol."""
 
 
 @dataclass(frozen=True)
@@ -59,7 +79,9 @@ class StepLibrary:
 
     Raises:
         LibraryError: a policy or a step names a process, primitive or need the library does not
-            declare, or two processes share a name.
+            declare, two processes share a name, or a condition can never match (a value its
+            source's outcome kind cannot take; see the module docstring). The message is one
+            line naming the library, the step, the condition as written and the fix.
     """
 
     name: str
@@ -101,20 +123,31 @@ class StepLibrary:
             raise LibraryError(f"{where}: derived need names must be unique, got {derived}")
         needs.update(dict.fromkeys(derived))
         object.__setattr__(self, "_needs", tuple(needs))
-        known = set(self.primitives) | set(needs)
-        for d in self.derived_needs:
-            if d.while_.source not in known:
-                raise LibraryError(
-                    f"{where}: derived need {d.name} is served while {d.while_.describe()}, but "
-                    f"{d.while_.source!r} is neither a primitive of the library "
-                    f"({sorted(self.primitives)}) nor one of its needs ({list(needs)})")
+        kinds: dict[str, str] = {n: LEVEL for n in needs}
+        kinds.update((symbol, spec.outcome) for symbol, spec in self.primitives.items())
+        checker = Checker(where, self.primitives, kinds, list(needs))
+        derived_needs = tuple(
+            d if (c := checker.check(d.while_, f"derived need {d.name}", "while_")) is d.while_
+            else dataclasses.replace(d, while_=c)
+            for d in self.derived_needs)
+        tops = {id(step) for process in self.processes for step in process.path}
+        retyped: list[tuple[Step, Condition, tuple[Condition, ...]]] = []
         for step in self.steps():
-            for condition in (step.goal, *step.anticipations):
-                if condition.source not in known:
-                    raise LibraryError(
-                        f"{where}: step {step.name} reads {condition.source!r} "
-                        f"({condition.describe()}), which is neither a primitive of the library "
-                        f"({sorted(self.primitives)}) nor one of its needs ({list(needs)})")
+            who = f"step {step.name}"
+            goal = checker.check(step.goal, who, "goal", top=id(step) in tops)
+            anticipations = tuple(
+                checker.check(a, who, f"anticipation {i}")
+                for i, a in enumerate(step.anticipations, 1))
+            if goal is not step.goal or any(
+                    a is not b for a, b in zip(anticipations, step.anticipations, strict=True)):
+                retyped.append((step, goal, anticipations))
+        # Every condition is valid: only now type the bare numbers (a refused library changes
+        # no step, a typed one nothing at all).
+        if any(a is not b for a, b in zip(derived_needs, self.derived_needs, strict=True)):
+            object.__setattr__(self, "derived_needs", derived_needs)
+        for step, goal, anticipations in retyped:
+            step.goal = goal
+            step.anticipations = anticipations
 
     @property
     def needs(self) -> tuple[str, ...]:

@@ -20,11 +20,42 @@ class Step:
     child step (``S0``'s anticipation ``p1 is 0.5`` runs ``S1``, whose goal is ``p1 is 0.5``);
     every other anticipation calls its primitive or reads its need.
 
+    How a step runs (:mod:`embodied_pet.core.executor` has the details): it *iterates*. Each
+    iteration checks the goal (a measured state such as ``p1 is 0.5`` before the iteration; an
+    event, a need level or an assigned goal after it, when no anticipation broke) and walks the
+    anticipations in order, every one of them, *in every iteration*. An anticipation is what
+    must hold at that moment of the iteration: the first one that does not hold is a conflict at
+    that iteration, which stops it; the step adapts or retries, and fails upward after more than
+    ``max_conflicts`` consecutive conflicts. So something that *will eventually* hold (the food
+    smell is at its strongest once the pet is there) is not an anticipation: it is the goal of a
+    child step, which the parent's anticipation on the same source runs until it holds::
+
+        # wrong: p1 is 0.5 only at the food, so each move on the way breaks it (a conflict each)
+        EAT = Step("EAT", goal=Condition("hunger", 0.0),
+                   anticipations=(Condition("p7", ANYTHING), Condition("p8", Matches("p7")),
+                                  Condition("p1", Amplitude(0.5))),
+                   children=(S3,))
+
+        # right: the child REACH moves until p1 is 0.5; each move anticipates the smell grows
+        REACH = Step("REACH", goal=Condition("p1", Amplitude(0.5)),
+                     anticipations=(Condition("p7", ANYTHING), Condition("p8", Matches("p7")),
+                                    Condition("p2", Change(1))),
+                     children=(S3,))
+        EAT = Step("EAT", goal=Condition("hunger", 0.0),
+                   anticipations=(Condition("p1", Amplitude(0.5)),),  # runs REACH
+                   children=(REACH,))
+
+    (The paper's S0..S2 are the right shape.) A step library checks every goal and anticipation
+    against its primitives' outcome kinds and its needs when it is built
+    (:class:`~embodied_pet.core.library.StepLibrary`); the conditions :meth:`compose` returns at
+    run time are the step's own.
+
     Args:
         name: short name used in traces and step paths (``S2``).
         goal: the completion condition; ``ASSIGNED`` as expected value makes it an emerging goal
             that the parent assigns (``p8 matches p7``).
-        anticipations: conditions walked in order in every iteration.
+        anticipations: conditions walked in order in every iteration; each must hold when it is
+            reached (else: a conflict at that iteration).
         children: child steps, each realising the anticipation with its goal's source.
         max_conflicts: consecutive conflicting iterations tolerated before the step fails upward.
         description: what the step is for, shown by :func:`render_tree`.
