@@ -27,7 +27,9 @@ from embodied_pet.validate.backends import BACKENDS, run_jobs
 from embodied_pet.validate.criteria import (
     DEFAULT_CRITERIA,
     Criterion,
+    closest,
     load_criteria,
+    step_columns,
     unknown_metrics,
 )
 from embodied_pet.validate.jobs import Job, make_jobs
@@ -164,12 +166,19 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DE
         chosen = load_criteria(criteria, list(room_names), room_names)
     else:
         chosen = tuple(criteria)
+    steps = [s.name for s in config_mod.library(base).steps()]
     for body, row in _probe(jobs).items():
         scoped = [c for c in chosen if c.body in (None, body)]
-        missing = unknown_metrics(scoped, row)
+        step_names = step_columns((), steps)
+        names = {**row, **step_names}
+        missing = unknown_metrics(scoped, names)
         if missing:
+            valid = sorted(k for k, v in names.items()  # NaN too: a process that never ran
+                           if isinstance(v, (int, float)) and not isinstance(v, bool))
+            hint = closest(missing[0], valid)
             raise ConfigError(f"criteria name metrics {missing}, which {body} episodes do not "
-                              f"have; metrics: {sorted(k for k in row if _is_number(row[k]))}")
+                              f"have" + (f" (did you mean {hint!r}?)" if hint else "")
+                              + f"; metrics: {valid}")
     finished = 0
 
     def note(_result: dict[str, Any]) -> None:

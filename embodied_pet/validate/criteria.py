@@ -15,7 +15,14 @@ A criterion is a metric of ``episodes.csv`` (``play.efficiency``), a comparison 
     [mujoco.rooms.small]            # MuJoCo episodes in the small room
     "play.efficiency" = ">= 0.4"
 
-A narrower scope replaces a broader one's criterion on the same metric.
+A narrower scope replaces a broader one's criterion on the same metric, and a named metric
+replaces a wildcard for that metric (``"rest.efficiency" = ">= 0"`` narrows the default
+``*.efficiency > 0`` for ``rest`` alone, with no ``replace``).
+
+Step-level metrics are allowed too: ``<step>.success_rate`` (done / (done + failed)) and
+``<step>.reach_rate`` (done / attempts) of each step of the library, per episode
+(``"S6.success_rate" = ">= 0.9"``); an episode whose step never finished an attempt has NaN
+there, which breaks the criterion.
 """
 
 from __future__ import annotations
@@ -161,6 +168,20 @@ def load_criteria(path: str | Path, bodies: Iterable[str],
     return tuple(chosen.values())
 
 
+STEP_METRICS = ("success_rate", "reach_rate")
+"""The per-step metrics a criterion may name as ``<step>.<metric>``."""
+
+
+def step_columns(steps: Iterable[Mapping[str, Any]], names: Iterable[str]) -> dict[str, float]:
+    """``<step>.success_rate`` and ``<step>.reach_rate`` of one episode from its steps.csv rows,
+    for every step in ``names`` (NaN for a step the episode never entered)."""
+    out = {f"{n}.{m}": math.nan for n in names for m in STEP_METRICS}
+    for row in steps:
+        for m in STEP_METRICS:
+            out[f"{row['step']}.{m}"] = row[m]
+    return out
+
+
 def effective(criteria: Iterable[Criterion], body: str, room: str) -> list[Criterion]:
     """The criteria for one episode: per metric, the narrowest scope's."""
     best: dict[str, Criterion] = {}
@@ -173,6 +194,29 @@ def effective(criteria: Iterable[Criterion], body: str, room: str) -> list[Crite
     return list(best.values())
 
 
+def broken(criteria: Iterable[Criterion], body: str, room: str,
+           row: Mapping[str, Any]) -> list[tuple[Criterion, str, Any]]:
+    """The (criterion, metric, value) an episode of ``body`` in ``room`` breaks: each metric is
+    judged by the narrowest scope's criterion, and a named one beats a wildcard."""
+    chosen = effective(criteria, body, room)
+    named = {c.metric for c in chosen if "*" not in c.metric}
+    out = []
+    for c in chosen:
+        for metric, value in c.check(row):
+            if "*" in c.metric and metric in named:
+                continue  # narrowed by name
+            out.append((c, metric, value))
+    return out
+
+
 def unknown_metrics(criteria: Iterable[Criterion], row: Mapping[str, Any]) -> list[str]:
     """Required criteria whose metric no episode row has (a typo in a criteria file)."""
     return sorted({c.metric for c in criteria if c.required and not c.names(row)})
+
+
+def closest(name: str, names: Iterable[str]) -> str | None:
+    """The valid metric most like a misspelt one, if any is close."""
+    import difflib
+
+    found = difflib.get_close_matches(name, list(names), n=1, cutoff=0.6)
+    return found[0] if found else None

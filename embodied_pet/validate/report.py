@@ -18,7 +18,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from embodied_pet.validate.criteria import Criterion, effective
+from embodied_pet.validate.criteria import Criterion, step_columns
+from embodied_pet.validate.criteria import broken as broken_by
 from embodied_pet.validate.jobs import Job
 
 KEYS = ("body", "room", "seed")
@@ -102,13 +103,23 @@ class Report:
             if row["status"] == "error":
                 errors.append((job.name, "error", row["error"]))
                 continue
-            for c in effective(self.criteria, job.body, job.room):
-                for metric, value in c.check(row):
-                    broken[c].append((job.name, metric, value))
+            judged = {**row, **step_columns(self._steps_of(job), self.step_names)}
+            for c, metric, value in broken_by(self.criteria, job.body, job.room, judged):
+                broken[c].append((job.name, metric, value))
         out = [Failure(Criterion("episode runs", "==", 1), tuple(errors))] if errors else []
         order = {c: i for i, c in enumerate(self.criteria)}
         out += [Failure(c, tuple(v)) for c, v in sorted(broken.items(), key=lambda kv: order[kv[0]])]
         return out
+
+    @property
+    def step_names(self) -> tuple[str, ...]:
+        """Every step of the library (the step-level metrics' names)."""
+        from embodied_pet.libraries import load_library
+
+        return tuple(s.name for s in load_library(self.library).steps())
+
+    def _steps_of(self, job: Job) -> list[dict[str, Any]]:
+        return list(self.results[job.index].get("steps", ()))
 
     @property
     def passed(self) -> bool:
