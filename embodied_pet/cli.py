@@ -181,8 +181,11 @@ def _add_validate_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--videos", default="none",
                    help="worst: also render the worst episode of each body (default none)")
     p.add_argument("--parity-margin", type=float, default=0.1,
-                   help="flag a step where a body's success rate is this far below the best "
-                        "body's (default 0.1)")
+                   help="flag a step where a body's success or reach rate is more than this "
+                        "below the best body's (default 0.1)")
+    p.add_argument("--parity", default="report",
+                   help="report (default: flag parity gaps in the report) or fail (a flagged "
+                        "step also fails the sweep, exit 1)")
     p.add_argument("--out", type=Path, required=True, help="the folder to write")
 
 
@@ -296,6 +299,7 @@ def _validate(args: argparse.Namespace) -> int:
                           backend=args.backend, ray_address=args.ray_address,
                           criteria=args.criteria, videos=args.videos, out=args.out,
                           config=args.config, parity_margin=args.parity_margin,
+                          parity=args.parity,
                           progress=bar.at)
     finally:
         bar.close()

@@ -131,8 +131,19 @@ def _quantile(values: Sequence[float], q: float) -> float:
     return round(statistics.quantiles(values, n=100, method="inclusive")[round(q * 100) - 1], 6)
 
 
+PREEMPTIONS = ("satisfied", "preempted", "yielded", "episode_end")
+"""Why an attempt was preempted (``step_preempted``'s reason): the arbiter switched its process
+off because the need was satisfied, a higher process preempted it or it yielded; the episode
+ended."""
+
+
 def step_metrics(events: Sequence[Event]) -> list[dict[str, Any]]:
-    """One row of ``steps.csv`` per step the trace names, in the order the steps first appear."""
+    """One row of ``steps.csv`` per step the trace names, in the order the steps first appear.
+
+    ``success_rate`` is done / (done + failed); ``reach_rate`` done / the attempts that were not
+    preempted (an attempt cut short by the arbiter or the episode's end says nothing of whether
+    the step reaches its goal); ``preempted.<reason>`` counts the preempted ones by reason.
+    """
     stats: dict[str, Counter[str]] = defaultdict(Counter)
     ticks: dict[str, list[float]] = defaultdict(list)
     for e in events:
@@ -143,6 +154,8 @@ def step_metrics(events: Sequence[Event]) -> list[dict[str, Any]]:
                 stats[step][f"maintain_{kind}"] += 1
                 continue
             stats[step][kind] += 1
+            if kind == "step_preempted":
+                stats[step][f"preempted.{e.get('reason', '')}"] += 1
             if kind == "step_done":
                 ticks[step].append(float(e["ticks"]))
         elif kind == "conflict":
@@ -153,9 +166,11 @@ def step_metrics(events: Sequence[Event]) -> list[dict[str, Any]]:
         finished = c["step_done"] + c["step_failed"]
         rows.append({
             "step": step, "entered": entered, "done": c["step_done"], "failed": c["step_failed"],
-            "preempted": c["step_preempted"], "maintenance": c["maintain_step_entered"],
+            "preempted": c["step_preempted"],
+            **{f"preempted.{r}": c[f"preempted.{r}"] for r in PREEMPTIONS},
+            "maintenance": c["maintain_step_entered"],
             "success_rate": _ratio(c["step_done"], finished),
-            "reach_rate": _ratio(c["step_done"], entered),
+            "reach_rate": _ratio(c["step_done"], entered - c["step_preempted"]),
             "ticks_median": _quantile(ticks[step], 0.5), "ticks_p90": _quantile(ticks[step], 0.9),
             "conflicts": c["conflicts"],
             "conflicts_per_entry": _ratio(c["conflicts"],

@@ -38,6 +38,7 @@ from embodied_pet.validate.report import Report
 __all__ = ["Criterion", "Report", "parse_seeds", "validate"]
 
 VIDEO_CHOICES = ("none", "worst")
+PARITY_CHOICES = ("report", "fail")
 
 
 def parse_seeds(text: str) -> list[int]:
@@ -115,7 +116,7 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DE
              ray_address: str | None = None,
              criteria: str | Path | Sequence[Criterion] | None = None, videos: str = "none",
              out: str | Path | None = None, config: str | Path | dict[str, Any] | None = None,
-             parity_margin: float = 0.1,
+             parity_margin: float = 0.1, parity: str = "report",
              progress: Callable[[int, int], None] | None = None) -> Report:
     """Run the library on every (body, room, seed) headless and report how its steps fare.
 
@@ -135,6 +136,8 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DE
             None writes nothing.
         config: a config file or dict of overrides for every episode.
         parity_margin: see :attr:`Report.parity_margin`.
+        parity: ``report`` (a parity gap is flagged in the report) or ``fail`` (it fails the
+            sweep too, as a broken criterion does).
         progress: called with (episodes done, episodes in all) as each episode finishes.
 
     Raises:
@@ -153,6 +156,8 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DE
         raise ConfigError("videos need a folder to go to: give out (--out)")
     if not (isinstance(parity_margin, (int, float)) and 0.0 <= parity_margin <= 1.0):
         raise ConfigError(f"parity margin must be in [0, 1], got {parity_margin!r}")
+    if parity not in PARITY_CHOICES:
+        raise ConfigError(f"--parity must be one of {list(PARITY_CHOICES)}, got {parity!r}")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
                                 or workers < 1):
         raise ConfigError(f"--workers must be an integer >= 1, got {workers!r}")
@@ -188,7 +193,7 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DE
             progress(finished, len(jobs))
 
     results = run_jobs(jobs, backend, workers, ray_address, note)
-    report = Report(library, jobs, results, chosen, parity_margin)
+    report = Report(library, jobs, results, chosen, parity_margin, parity == "fail")
     if out is not None:
         from embodied_pet.runner.folder import RunFolder
 

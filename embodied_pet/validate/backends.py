@@ -8,9 +8,11 @@ process that dies is found and its job becomes a failed result too; Ctrl-C stops
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import os
-from collections.abc import Callable, Sequence
+import sys
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
@@ -78,9 +80,32 @@ def _run_pool(jobs: list[Job], workers: int, note: Progress) -> dict[int, Result
     return results
 
 
+@contextlib.contextmanager
+def spawnable_main() -> Iterator[None]:
+    """A spawned worker runs the parent's ``__main__`` file first; a script read from standard
+    input (``python - <<EOF``) or given with ``-c`` has none (its ``__file__`` is ``<stdin>``),
+    and every worker would die on it. Hide such a ``__file__`` while workers start."""
+    main = sys.modules.get("__main__")
+    path = getattr(main, "__file__", None)
+    if main is None or path is None or os.path.isfile(path):
+        yield
+        return
+    del main.__file__
+    try:
+        yield
+    finally:
+        main.__file__ = path
+
+
 def _pool_round(jobs: list[Job], workers: int, results: dict[int, Result],
                 note: Progress) -> list[Job]:
     """Run ``jobs`` in one pool; return the jobs whose worker died (none if the pool held)."""
+    with spawnable_main():
+        return _pool(jobs, workers, results, note)
+
+
+def _pool(jobs: list[Job], workers: int, results: dict[int, Result],
+          note: Progress) -> list[Job]:
     pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)),
                                mp_context=multiprocessing.get_context("spawn"))
     lost: list[Job] = []

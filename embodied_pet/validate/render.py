@@ -93,9 +93,16 @@ def criteria_table(report: Any) -> Table:
 def parity_table(report: Any) -> Table:
     rows = report.parity()
     bodies = list(dict.fromkeys(j.body for j in report.jobs))
-    kinds = ("success", "reach", "ticks_median")
+    kinds = ("attempts", "preempted", "success", "reach", "ticks_median")
     header = ["step"] + [f"{b} {k.split('_')[0]}" for b in bodies for k in kinds] + ["flag"]
-    return header, [[r["step"]] + [r[f"{b}.{k}"] for b in bodies for k in kinds] + [r["flag"]]
+
+    def cell(r: dict[str, Any], b: str, k: str) -> Any:
+        value = r[f"{b}.{k}"]
+        if k in ("success", "reach") and isinstance(value, float) and math.isnan(value):
+            return "too few attempts" if r[f"{b}.attempts"] else ""
+        return value
+
+    return header, [[r["step"]] + [cell(r, b, k) for b in bodies for k in kinds] + [r["flag"]]
                     for r in rows]
 
 
@@ -150,9 +157,12 @@ def episodes_table(report: Any) -> Table:
 
 def verdict(report: Any) -> str:
     fails = report.failures
-    if not fails:
+    gaps = report.parity_gaps if report.parity_gate else []
+    if not fails and not gaps:
         return f"PASSED: every criterion holds on all {len(report.jobs)} episodes"
-    return f"FAILED: {len(fails)} criteria broken"
+    broken = [f"{len(fails)} criteria broken"] if fails else []
+    broken += [f"{len(gaps)} steps short of parity"] if gaps else []
+    return "FAILED: " + ", ".join(broken)
 
 
 def _text(table: Table) -> str:
@@ -169,6 +179,7 @@ def summary_table(report: Any) -> str:
     """The terminal summary: the per-(body, room) table, the verdict and each failure."""
     lines = [_text(summary(report)), "", verdict(report)]
     lines += [f"  - {f.describe()}" for f in report.failures]
+    lines += [f"  - parity {g}" for g in (report.parity_gaps if report.parity_gate else ())]
     return "\n".join(lines)
 
 
@@ -185,10 +196,14 @@ def _sections(report: Any) -> list[tuple[str, str, Table]]:
         ("Summary per body and room", "Medians over the episodes; the highest need level.",
          summary(report)),
         ("Parity of steps across bodies",
-         (f"Success rate (done / (done + failed)) and reach rate (done / attempts: a preempted "
-          f"attempt counts as not reached), pooled over a body's episodes, and median ticks to "
-          f"the goal; flagged where a body is more than {report.parity_margin:g} below the best "
-          f"body."), parity_table(report)),
+         (f"Attempts (the preempted ones by reason: the arbiter switched the process off as its "
+          f"need was satisfied, a higher process preempted it or it yielded, or the episode "
+          f"ended), success rate (done / (done + failed)) and reach rate (done / the attempts "
+          f"not preempted), pooled over a body's episodes, and median ticks to the goal; a rate "
+          f"over fewer than {report.min_attempts} attempts says too little. Flagged where a body's "
+          f"success or reach rate is more than {report.parity_margin:g} below the best body's"
+          + (" (a flag fails the sweep: --parity fail)." if report.parity_gate else ".")),
+         parity_table(report)),
         ("Steps", ("Per body, pooled over its episodes. Attempts exclude maintenance runs of a "
                    "completed path."), steps_table(report)),
         ("Anticipations", "Per body: how often each anticipation matched.",

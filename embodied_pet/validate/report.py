@@ -16,8 +16,9 @@ from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
+from embodied_pet.metrics import PREEMPTIONS
 from embodied_pet.validate.criteria import Criterion, step_columns
 from embodied_pet.validate.criteria import broken as broken_by
 from embodied_pet.validate.jobs import Job
@@ -39,6 +40,10 @@ class Failure:
         return f"{self.criterion.text} [{self.criterion.scope}] fails on {shown}{more}"
 
 
+MIN_ATTEMPTS = 5
+"""A rate over fewer attempts than this says too little to compare bodies: it is NaN."""
+
+
 @dataclass
 class Report:
     """A sweep's results.
@@ -48,8 +53,9 @@ class Report:
         jobs: the episodes, in sweep order.
         results: one result per job (see :func:`~embodied_pet.validate.jobs.run_job`).
         criteria: the criteria that were checked.
-        parity_margin: a body whose success rate on a step is more than this below the best
-            body's is flagged in the parity table.
+        parity_margin: a body whose success or reach rate on a step is more than this below
+            the best body's is flagged in the parity table.
+        parity_gate: a flagged step fails the sweep (``--parity fail``); else it is reported.
         videos: names of the videos written for the worst episodes.
     """
 
@@ -58,6 +64,8 @@ class Report:
     results: list[dict[str, Any]]
     criteria: tuple[Criterion, ...]
     parity_margin: float = 0.1
+    parity_gate: bool = False
+    min_attempts: ClassVar[int] = MIN_ATTEMPTS
     videos: list[str] = field(default_factory=list)
 
     # -- rows ---------------------------------------------------------------------------------
@@ -123,18 +131,23 @@ class Report:
 
     @property
     def passed(self) -> bool:
-        """Whether every episode ran and met every criterion."""
-        return not self.failures
+        """Whether every episode ran and met every criterion (and, with the parity gate, no
+        step's parity is flagged)."""
+        return not self.failures and not (self.parity_gate and self.parity_gaps)
 
     def parity(self) -> list[dict[str, Any]]:
-        """Per step: each body's success and reach rates (pooled over its episodes) and median
-        ticks-to-goal (the median of its episodes' medians), flagged where a rate falls short of
-        the best body's by more than :attr:`parity_margin`."""
+        """Per step and body, pooled over the body's episodes: attempts, the preempted ones by
+        reason, success rate (done / (done + failed)), reach rate (done / the attempts not
+        preempted) and median ticks-to-goal (the median of its episodes' medians). A rate over
+        fewer than :data:`MIN_ATTEMPTS` attempts is NaN (``too few`` in the report); a body
+        whose rate falls short of the best body's by more than :attr:`parity_margin` is
+        flagged."""
         pooled: dict[str, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
         for s in self.steps:
             p = pooled[s["step"]]
-            for key in ("entered", "done", "failed"):
-                p[f"{s['body']}.{key}"].append(s[key])
+            for key in ("entered", "done", "failed", "preempted",
+                        *(f"preempted.{r}" for r in PREEMPTIONS)):
+                p[f"{s['body']}.{key}"].append(s.get(key, 0))
             if not math.isnan(s["ticks_median"]):
                 p[f"{s['body']}.ticks"].append(s["ticks_median"])
         bodies = list(dict.fromkeys(j.body for j in self.jobs))
@@ -143,9 +156,13 @@ class Report:
             row: dict[str, Any] = {"step": step}
             rates: dict[str, dict[str, float]] = {"success": {}, "reach": {}}
             for b in bodies:
-                done, failed, entered = (sum(p[f"{b}.{k}"]) for k in ("done", "failed", "entered"))
-                rates["success"][b] = done / (done + failed) if done + failed else math.nan
-                rates["reach"][b] = done / entered if entered else math.nan
+                done, failed, entered, preempted = (sum(p[f"{b}.{k}"]) for k in (
+                    "done", "failed", "entered", "preempted"))
+                rates["success"][b] = _rate(done, done + failed)
+                rates["reach"][b] = _rate(done, entered - preempted)
+                row[f"{b}.attempts"] = int(entered)
+                row[f"{b}.preempted"] = ", ".join(
+                    f"{int(n)} {r}" for r in PREEMPTIONS if (n := sum(p[f"{b}.preempted.{r}"])))
                 for kind in rates:
                     row[f"{b}.{kind}"] = _round(rates[kind][b])
                 ticks = p[f"{b}.ticks"]
@@ -159,6 +176,11 @@ class Report:
             row["flag"] = "; ".join(flags)
             rows.append(row)
         return rows
+
+    @property
+    def parity_gaps(self) -> list[str]:
+        """The parity table's flags, ``step: flag`` (what ``--parity fail`` fails on)."""
+        return [f"{r['step']}: {r['flag']}" for r in self.parity() if r["flag"]]
 
     # -- text ---------------------------------------------------------------------------------
     def summary(self) -> str:
@@ -180,6 +202,10 @@ class Report:
         figures = write_all(self, Path(folder.file("figures")))
         write_markdown(self, Path(folder.file("report.md")), figures)
         write_html(self, Path(folder.file("report.html")), figures)
+
+
+def _rate(part: float, whole: float) -> float:
+    return part / whole if whole >= MIN_ATTEMPTS else math.nan
 
 
 def _round(value: float) -> float:

@@ -13,6 +13,8 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
+from embodied_pet.validate.backends import spawnable_main
+
 FRAMES = 600
 """At most this many frames per video (a frame every few ticks in long episodes): ~20 s."""
 
@@ -32,7 +34,7 @@ def render_worst(report: Any, folder: Any) -> list[str]:
 
     made = []
     context = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=1, mp_context=context) as pool:
+    with spawnable_main(), ProcessPoolExecutor(max_workers=1, mp_context=context) as pool:
         for job in worst_episodes(report).values():
             cfg = copy.deepcopy(job.config)
             every = max(1, -(-cfg["ticks"] // FRAMES))
