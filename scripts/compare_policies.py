@@ -1,9 +1,10 @@
 """Compare policies on the pet's forage task: the structural agent, a random policy and any
 Gymnasium-compatible policy by import path, on the same seeds.
 
-Prints, per policy and seed and as each policy's mean: the return (undiscounted sum of the
-drive-reduction rewards), the mean drive, the share of ticks each need spent above its
-on-threshold, and dock visits (and play bouts) per 1000 ticks.
+Prints, per policy and seed and as each policy's mean: the return (the undiscounted sum of the
+env's default reward, ``comfort``: 1 - drive / sqrt(number of needs) per tick), the mean drive,
+the share of ticks each need spent above its on-threshold, and dock visits (and play bouts) per
+1000 ticks.
 
 Usage: python scripts/compare_policies.py [--body grid|mujoco] [--seeds 0-4] [--ticks 2000]
            [--room NAME] [--config FILE] [--policy module:attr ...]

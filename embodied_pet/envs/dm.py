@@ -6,6 +6,12 @@ the dm_env contract says, ``step()`` after a LAST step (or before any reset) sta
 episode and ignores its action. A terminated episode ends with discount 0, a truncated one
 with discount 1. Pixels: ``environment.physics.render(height, width, camera_id=...)`` (MuJoCo),
 ``environment.render()`` (both bodies), or ``pixels=True`` for a ``pixels`` observation.
+
+The specs match the Gymnasium spaces, field for field: both interfaces return the same
+observation arrays (a continuous field a ``BoundedArray`` of shape (1,), (2,) or (H, W, 3), a
+discrete one a scalar ``DiscreteArray`` counting from 0; see :mod:`embodied_pet.envs.interface`),
+so one policy (:class:`~embodied_pet.envs.policy.StructuralPolicy`, an agent ported from one
+interface to the other) reads either.
 """
 
 from __future__ import annotations

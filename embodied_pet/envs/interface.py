@@ -6,14 +6,21 @@ and the level of each need of the step library, plus ``pixels`` when asked for:
 ======================  ========================  ============================================
 field                   outcome kind              value
 ======================  ========================  ============================================
-``p1``                  Amplitude                 float64 scalar in [0, 0.5]
-``p2``                  Change                    int64 scalar in {-1, 0, 1}
+``p1``                  Amplitude                 float64 (1,) in [0, 0.5]
+``p2``                  Change                    int64 scalar in {0, 1, 2}: the change + 1
+                                                  (0 fell, 1 no change, 2 rose)
 ``p3`` .. ``p6``        Result                    int64 scalar in {0, 1} (the last movement's)
 ``p7`` .. ``p9``        Vector                    float64 (2,), a unit vector (zero only when
                                                   the body reports no direction)
-``hunger``, ``play``..  a need                    float64 scalar in [0, 1]
+``hunger``, ``play``..  a need                    float64 (1,) in [0, 1]
 ``pixels``              (optional)                uint8 (H, W, 3)
 ======================  ========================  ============================================
+
+Every continuous field is an array of at least one dimension and every discrete one counts from
+0, as RL libraries need (Stable-Baselines3's ``check_env`` refuses 0-d ``Box`` observations and
+``Discrete`` spaces that do not start at 0, and its ``MultiInputPolicy`` takes only 1-d or image
+``Dict`` entries). :func:`encode` and :func:`decode` map an outcome to its value and back
+exactly; :func:`encode_level` and :func:`decode_level` do the same for a need's level.
 
 The **action** is the movement the motor primitives initiate in this tick, one of nine (what the
 structural agent does each tick: at most one x and one y component, S3's composition):
@@ -107,12 +114,15 @@ class Field:
         return self.kind in ("Change", "Result")
 
 
+CHANGE_OFFSET = 1
+"""Added to a Change (-1, 0, 1) to give its observed value (0, 1, 2): discrete fields start at 0."""
+
 _KINDS: dict[str, tuple[tuple[int, ...], type, float, float]] = {
-    "Amplitude": ((), np.float64, 0.0, AMPLITUDE_MAX),
-    "Change": ((), np.int64, -1, 1),
+    "Amplitude": ((1,), np.float64, 0.0, AMPLITUDE_MAX),
+    "Change": ((), np.int64, 0, 2),
     "Result": ((), np.int64, 0, 1),
     "Vector": ((2,), np.float64, -1.0, 1.0),
-    "need": ((), np.float64, 0.0, 1.0),
+    "need": ((1,), np.float64, 0.0, 1.0),
 }
 
 
@@ -146,7 +156,9 @@ def encode(outcome: Outcome) -> np.ndarray | np.int64:
             x, y = x / n, y / n
         return np.array((x, y), np.float64)
     if kind is Amplitude:
-        return np.array(outcome.value, np.float64)  # type: ignore[union-attr]
+        return np.array((outcome.value,), np.float64)  # type: ignore[union-attr]
+    if kind is Change:
+        return np.int64(outcome.value + CHANGE_OFFSET)  # type: ignore[union-attr]
     return np.int64(outcome.value)  # type: ignore[union-attr]
 
 
@@ -156,9 +168,19 @@ def decode(kind: str, value: Any) -> Outcome:
         x, y = value
         return Vector(float(x), float(y))
     if kind == "Amplitude":
-        return Amplitude(float(value))
+        return Amplitude(float(np.asarray(value).item()))
     if kind == "Change":
-        return Change(int(value))
+        return Change(int(np.asarray(value).item()) - CHANGE_OFFSET)
     if kind == "Result":
-        return Result(int(value))
+        return Result(int(np.asarray(value).item()))
     raise ValueError(f"outcome kind {kind!r} is not one of Amplitude, Change, Result, Vector")
+
+
+def encode_level(level: float) -> np.ndarray:
+    """A need's level as its observation value, a float64 array of shape (1,)."""
+    return np.array((level,), np.float64)
+
+
+def decode_level(value: Any) -> float:
+    """The level of a need's observation value (the inverse of :func:`encode_level`)."""
+    return float(np.asarray(value).item())

@@ -25,7 +25,7 @@ from embodied_pet.core.library import StepLibrary
 from embodied_pet.core.outcomes import Outcome
 from embodied_pet.core.primitives import Primitive, PrimitiveSpec
 from embodied_pet.core.trace import Trace
-from embodied_pet.envs.interface import ACTION_OF, decode
+from embodied_pet.envs.interface import ACTION_OF, decode, decode_level
 from embodied_pet.envs.task import task_config
 from embodied_pet.skills.movement import PRIMITIVE_AXES
 
@@ -65,7 +65,7 @@ class ObservedBody:
             for s, spec in self.specs.items():
                 self.outcomes[s] = decode(spec.outcome, observation[s])
             for n in needs:
-                self.levels[n] = float(observation[n])
+                self.levels[n] = decode_level(observation[n])
         except KeyError as err:
             raise KeyError(f"the observation has no {err.args[0]!r}; it has {sorted(observation)}"
                            " (give the policy the environment's step library)") from None

@@ -5,11 +5,23 @@ seeds, rates and ``--config``-style overrides mean the same here), and for each 
 initiates the action's motor primitives, advances the body one tick, updates the step
 library's derived needs and reads the observation (:mod:`embodied_pet.envs.interface`).
 
-- **Reward** (homeostatic, after Keramati & Gutkin's homeostatic RL): the reduction of the
-  *drive* over the tick, ``drive(before) - drive(after)``, where the drive is the Euclidean norm
-  of the need levels above their rest level, 0 (the goal level of every need in the paper's
-  steps: hunger is 0, play is 0). Undiscounted, an episode's return telescopes to
-  ``drive(first) - drive(last)``; a discounted return rewards keeping the drive low early.
+- **Reward** (``reward=``, one of :data:`REWARDS`), from the *drive*: the Euclidean norm of the
+  need levels above their rest level, 0 (the goal level of every need in the paper's steps:
+  hunger is 0, play is 0), at most ``sqrt(N)`` for N needs in [0, 1].
+
+  - ``comfort`` (the default): ``1 - drive(after) / sqrt(N)`` per tick, in [0, 1]. An
+    episode's return is its ticks times one minus its mean normalised drive, so it tells
+    policies apart by how low they keep the needs *and* how long the battery lasts. Each tick
+    is worth at least 0, so ending an episode early never pays (with minus the drive per tick
+    it would: the quickest way to a high return is to empty the battery).
+  - ``drive_reduction`` (Keramati & Gutkin's homeostatic RL): ``drive(before) - drive(after)``.
+    Undiscounted, a return telescopes to ``drive(first) - drive(last)``: every episode that ends
+    with the battery empty and every need at 1 returns ``-sqrt(N)`` whatever the policy did;
+    discounted, it rewards keeping the drive low early.
+
+  Whichever reward, :attr:`PetTask.ret` is the episode's return so far and
+  :attr:`PetTask.mean_drive` its drive averaged over the ticks (what says how well a policy
+  keeps the pet's needs down).
 - **Termination**: the battery is empty (``hunger`` reaches 1; on the MuJoCo pet hunger is
   1 - state of charge) or the pet tips over (the chassis' up axis more than 60 degrees from
   vertical: ``physics.upright() < 0.5``, the MuJoCo body's ``tipped_over`` watchdog: a
@@ -36,7 +48,14 @@ from embodied_pet.config import RunConfig
 from embodied_pet.core.conditions import Tolerance
 from embodied_pet.core.needs import DerivedNeeds
 from embodied_pet.envs.frames import frame_source, select_gl
-from embodied_pet.envs.interface import PRIMITIVES_OF, Field, check_action, encode, fields
+from embodied_pet.envs.interface import (
+    PRIMITIVES_OF,
+    Field,
+    check_action,
+    encode,
+    encode_level,
+    fields,
+)
 from embodied_pet.errors import ConfigError, SimulationError, check_one_of
 from embodied_pet.skills.pet import PRIMITIVES
 
@@ -46,6 +65,9 @@ TASKS = ("forage",)
 REST_LEVEL = 0.0
 """Every need's rest level: the drive counts how far the needs are above it."""
 
+
+REWARDS = ("comfort", "drive_reduction")
+"""The rewards (see the module docstring); the first is the default."""
 
 SEED_BOUND = 2**31 - 1
 """Episode seeds drawn from an env's random generator lie in [0, SEED_BOUND)."""
@@ -80,8 +102,7 @@ def task_config(config: Mapping[str, Any] | str | Path | None = None, *, body: s
     cfg = config_mod.resolve(config, library, body)
     kind = config_mod.body_kind(cfg)
     if room is not None:
-        check_one_of(f"room (of the {kind.name} body)", room, kind.room_choices())
-        cfg[kind.name][kind.room_field] = kind.resolve_room(room)
+        kind.place(cfg, room)
     cfg.update(seed=cfg["seed"] if seed is None else seed,
                ticks=cfg["ticks"] if ticks is None else ticks)
     cfg["record"].update(video=False, rerun=False, rerun_images=False)
@@ -108,9 +129,11 @@ class PetTask:
             first); a body without cameras (the grid) draws itself.
         quality: the MuJoCo render preset (fast, balanced, high).
         render: frames will be rendered (the GL backend is chosen now, before MuJoCo loads).
+        reward: one of :data:`REWARDS` (see the module docstring).
 
     Raises:
-        ConfigError: a bad body, room, task or field, naming the value and the allowed ones.
+        ConfigError: a bad body, room, task, reward or field, naming the value and the allowed
+            ones.
     """
 
     def __init__(self, config: Mapping[str, Any] | str | Path | None = None, *,
@@ -118,8 +141,10 @@ class PetTask:
                  ticks: int | None = None, library: str | None = None, task: str = "forage",
                  pixels: bool = False, size: tuple[int, int] = (320, 240),
                  camera: str | None = None, quality: str = "fast",
-                 render: bool = False) -> None:
+                 render: bool = False, reward: str = REWARDS[0]) -> None:
         check_one_of("task", task, TASKS)
+        check_one_of("reward", reward, REWARDS)
+        self.reward = reward
         self.config = task_config(config, body=body, room=room, seed=seed, ticks=ticks,
                                   library=library)
         self.name = task
@@ -149,7 +174,10 @@ class PetTask:
         self.tick = 0
         self.ended: str | None = None  # why the episode ended, once it has
         self.derived = DerivedNeeds(self.library.derived_needs, self.tolerance)
+        self.ret = 0.0  # the episode's return so far
         self._drive = 0.0
+        self._drive_sum = 0.0  # of the drive after each tick of the episode
+        self._max_drive = math.sqrt(len(self.library.needs)) or 1.0  # every need at 1
         self._trail: deque[tuple[float, float, str]] = deque(maxlen=TRAIL)
         self._frames: FrameSource | None = None
         self._frame: tuple[int, np.ndarray] | None = None
@@ -173,6 +201,7 @@ class PetTask:
         self.physics = body.physics
         self.derived = DerivedNeeds(self.library.derived_needs, self.tolerance)
         self._drive = drive([self.need(n) for n in self.library.needs])
+        self.ret = self._drive_sum = 0.0
         return self.observation()
 
     def step(self, action: Any) -> tuple[dict[str, Any], float, bool, bool]:
@@ -200,12 +229,18 @@ class PetTask:
         x, y, _, _ = body.pose()  # the frames' trail (a body drawn without a physics)
         self._trail.append((x, y, self.activity))
         before, self._drive = self._drive, drive([self.need(n) for n in self.library.needs])
+        self._drive_sum += self._drive
+        if self.reward == "comfort":
+            reward = 1.0 - self._drive / self._max_drive
+        else:
+            reward = before - self._drive
+        self.ret += reward
         self.ended = self._end()
         terminated = self.ended is not None
         truncated = not terminated and self.tick >= self.ticks
         if truncated:
             self.ended = "tick limit"
-        return self.observation(), before - self._drive, terminated, truncated
+        return self.observation(), reward, terminated, truncated
 
     def close(self) -> None:
         """Free the episode's body and frame source (idempotent)."""
@@ -228,12 +263,23 @@ class PetTask:
         """The drive now (see the module docstring)."""
         return self._drive
 
+    @property
+    def mean_drive(self) -> float:
+        """The drive after each tick of the episode, averaged (the drive now before the first
+        tick)."""
+        return self._drive_sum / self.tick if self.tick else self._drive
+
+    def episode_stats(self) -> dict[str, float | int]:
+        """The episode so far in the style of Gymnasium's ``RecordEpisodeStatistics``: ``r``
+        the return, ``l`` the ticks, and ``mean_drive``."""
+        return {"r": self.ret, "l": self.tick, "mean_drive": self.mean_drive}
+
     def observation(self) -> dict[str, Any]:
         """The observation now: fresh arrays, in the order of :attr:`fields`."""
         primitives = self._body().primitives
         obs: dict[str, Any] = {s: encode(primitives[s].read()) for s in self._primitive_fields}
         for n in self.library.needs:
-            obs[n] = np.array(self.need(n), np.float64)
+            obs[n] = encode_level(self.need(n))
         if self.pixels:
             obs["pixels"] = self.render()
         return obs

@@ -47,10 +47,11 @@ def test_every_body_and_task_of_the_suite_loads() -> None:
 def test_the_specs_type_the_outcomes_and_the_needs() -> None:
     env = suite.load(body="grid", pixels=True, size=(128, 96))
     obs = env.observation_spec()
-    assert obs["p1"] == specs.BoundedArray((), np.float64, 0.0, 0.5, name="p1")
-    assert obs["p2"] == specs.BoundedArray((), np.int64, -1, 1, name="p2")
+    assert obs["p1"] == specs.BoundedArray((1,), np.float64, 0.0, 0.5, name="p1")
+    assert obs["p2"] == specs.DiscreteArray(3, dtype=np.int64, name="p2")  # a Change + 1
     assert obs["p3"] == specs.DiscreteArray(2, dtype=np.int64, name="p3")
-    assert obs["p7"].shape == (2,) and obs["hunger"].maximum == 1.0
+    assert obs["p7"].shape == (2,)
+    assert obs["hunger"] == specs.BoundedArray((1,), np.float64, 0.0, 1.0, name="hunger")
     assert obs["pixels"].shape == (96, 128, 3) and obs["pixels"].dtype == np.uint8
     assert env.action_spec() == specs.DiscreteArray(9, dtype=np.int64, name="action")
     assert env.physics is None  # the grid has no physics; env.render() draws it

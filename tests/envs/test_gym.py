@@ -73,7 +73,8 @@ def test_an_async_vector_env_runs_both_bodies_in_subprocesses() -> None:
         envs = gymnasium.make_vec(ENV_ID, num_envs=2, vectorization_mode="async", body=body,
                                   ticks=20)
         obs, info = envs.reset(seed=11)
-        assert obs["p1"].shape == (2,) and obs["p7"].shape == (2, 2)
+        assert obs["p1"].shape == (2, 1) and obs["p2"].shape == (2,)
+        assert obs["p7"].shape == (2, 2)
         assert list(info["seed"]) == [11, 12]
         obs, reward, terminated, truncated, info = envs.step(np.array([1, 5]))
         assert reward.shape == (2,) and not terminated.any() and not truncated.any()
@@ -86,11 +87,11 @@ def test_the_observation_spaces_are_the_primitives_outcome_types_and_the_needs()
     space = env.observation_space
     assert list(space) == ["p1", "p2", "p3", "p4", "p5", "p6", "p7", "p8", "p9", "hunger",
                            "play", "pixels"]
-    assert (space["p1"].low, space["p1"].high, space["p1"].shape) == (0.0, 0.5, ())
-    assert (space["p2"].n, space["p2"].start) == (3, -1)
+    assert (space["p1"].low, space["p1"].high, space["p1"].shape) == (0.0, 0.5, (1,))
+    assert (space["p2"].n, space["p2"].start) == (3, 0)  # a Change + 1: 0 fell, 2 rose
     assert all((space[p].n, space[p].start) == (2, 0) for p in ("p3", "p4", "p5", "p6"))
     assert all(space[p].shape == (2,) and space[p].low.min() == -1 for p in ("p7", "p8", "p9"))
-    assert (space["hunger"].low, space["hunger"].high) == (0.0, 1.0)
+    assert (space["hunger"].low, space["hunger"].high, space["hunger"].shape) == (0.0, 1.0, (1,))
     assert space["pixels"].shape == (240, 320, 3) and space["pixels"].dtype == np.uint8
     assert env.action_space == gymnasium.spaces.Discrete(9)
     obs, _ = env.reset(seed=0)
@@ -98,17 +99,39 @@ def test_the_observation_spaces_are_the_primitives_outcome_types_and_the_needs()
         assert math.isclose(float(np.hypot(*obs[p])), 1.0)
 
 
-def test_the_reward_is_the_reduction_of_the_drive_over_the_tick() -> None:
-    env = make()
+def levels(obs) -> list[float]:
+    return [obs["hunger"].item(), obs["play"].item()]
+
+
+def test_the_drive_reduction_reward_is_the_reduction_of_the_drive_over_the_tick() -> None:
+    env = make(reward="drive_reduction")
     obs, _ = env.reset(seed=0)
     rewards = []
     for action in [1, 3, 5, 0, 0, 8] * 10:
-        before = drive([float(obs["hunger"]), float(obs["play"])])
+        before = drive(levels(obs))
         obs, reward, *_ = env.step(action)
-        after = drive([float(obs["hunger"]), float(obs["play"])])
-        assert reward == pytest.approx(before - after)
+        assert reward == pytest.approx(before - drive(levels(obs)))
         rewards.append(reward)
     assert min(rewards) < 0  # the needs grow while the pet neither eats nor plays
+
+
+def test_the_default_reward_is_one_minus_the_normalised_drive_after_the_tick() -> None:
+    env = make()
+    env.reset(seed=0)
+    ret, drives = 0.0, []
+    for action in [1, 3, 5, 0, 0, 8] * 10:
+        obs, reward, terminated, truncated, info = env.step(action)
+        assert reward == pytest.approx(1 - drive(levels(obs)) / math.sqrt(2))
+        assert 0.0 <= reward <= 1.0 and not terminated and not truncated
+        ret += reward
+        drives.append(info["drive"])
+    task = env.unwrapped.task
+    assert task.ret == pytest.approx(ret) and task.mean_drive == pytest.approx(np.mean(drives))
+
+
+def test_a_bad_reward_names_it_and_the_allowed_ones() -> None:
+    with pytest.raises(ConfigError, match="'comfort', 'drive_reduction'.*got 'pleasure'"):
+        make(reward="pleasure")
 
 
 def test_an_empty_battery_terminates_the_episode_and_stepping_on_raises() -> None:
@@ -192,4 +215,4 @@ def test_a_room_and_a_config_file_mean_what_they_mean_for_embodied_pet_run(tmp_p
     obs, _ = env.reset(seed=0)
     task = env.unwrapped.task
     assert task.config["grid"]["layout"] == "wall" and task.ticks == 7
-    assert float(obs["play"]) == 0.5
+    assert obs["play"].item() == 0.5

@@ -25,6 +25,13 @@ def test_an_outcome_survives_the_observation_exactly(outcome) -> None:
     assert interface.decode(outcome.kind, interface.encode(outcome)) == outcome
 
 
+def test_the_discrete_outcomes_count_from_0_and_the_scalars_are_1_d() -> None:
+    assert [int(interface.encode(Change(v))) for v in (-1, 0, 1)] == [0, 1, 2]
+    assert interface.encode(Amplitude(0.25)).shape == (1,)
+    assert interface.encode_level(0.3).shape == (1,)
+    assert interface.decode_level(interface.encode_level(0.1234567891234)) == 0.1234567891234
+
+
 def test_a_vector_is_observed_at_unit_length() -> None:
     x, y = interface.encode(Vector(1, -1))
     assert (x, y) == pytest.approx((2 ** -0.5, -(2 ** -0.5)))
@@ -36,7 +43,7 @@ def test_the_policy_returns_the_movement_the_steps_initiate() -> None:
         "p1": Amplitude(0.2), "p2": Change(1), "p3": Result(1), "p4": Result(1),
         "p5": Result(1), "p6": Result(1), "p7": Vector(1, 1), "p8": Vector(1, 0),
         "p9": Vector(0, 1)}.items()}
-    obs.update(hunger=np.array(0.8), play=np.array(0.1))
+    obs.update(hunger=interface.encode_level(0.8), play=interface.encode_level(0.1))
     policy = StructuralPolicy()
     assert ACTION_NAMES[policy(obs)] == "+x+y"
     assert policy.active_process == "hunger" and policy.path.endswith(":p3+p5")
@@ -44,7 +51,7 @@ def test_the_policy_returns_the_movement_the_steps_initiate() -> None:
 
 def test_an_observation_without_a_primitive_names_what_it_has() -> None:
     with pytest.raises(KeyError, match="no 'p2'.*'p1'"):
-        StructuralPolicy()({"p1": np.array(0.1)})
+        StructuralPolicy()({"p1": np.array([0.1])})
 
 
 def test_opposite_movements_in_one_tick_are_no_action() -> None:
