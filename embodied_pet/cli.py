@@ -137,7 +137,8 @@ def parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", parser_class=_Parser)
     _add_run_options(sub.add_parser("run", help="run an episode and write its run folder"))
     explain = sub.add_parser("explain", help="print the library's process paths (steps, goals, "
-                                             "anticipations, primitives) as trees")
+                                             "anticipations, primitives) as trees, its arbiter "
+                                             "policies and its derived needs")
     explain.add_argument("--library", help=LIBRARY_HELP)
     _add_debug(explain)
     _add_compare_options(sub.add_parser(
@@ -254,12 +255,16 @@ class _Progress:
 
 
 def _explain(args: argparse.Namespace) -> int:
-    from embodied_pet.core.display import render_tree
+    from embodied_pet.core.display import render_derived, render_policies, render_tree
 
     library = config_mod.load_library(args.library or config_mod.DEFAULT_LIBRARY)
     for process in library.make_processes():
         print(render_tree(process, library.primitives))
         print()
+    print(render_policies(library.policies))
+    if library.derived_needs:
+        print()
+        print(render_derived(library.derived_needs))
     return 0
 
 

@@ -228,3 +228,15 @@ def test_compare_puts_exactly_two_different_bodies_side_by_side(tmp_path):
                str(tmp_path / "c"))
     assert both.returncode == 2 and "as --room or as --layout, not both" in both.stderr
     assert not (tmp_path / "c").exists()
+
+
+def test_explain_shows_the_librarys_policies_and_derived_needs():
+    res = cli("explain", "--library", str(Path(__file__).parents[1] / "examples" / "explorer.py"))
+    assert res.returncode == 0, res.stderr
+    out = res.stdout
+    assert "1. hunger (hunger): on when hunger > 0.7; off at hunger <= 0; yields below hunger 0.2" \
+        in out
+    assert "3. play (play): on when play > 0.8; off only when another process preempts it; " \
+        "requires hunger < 0.2" in out
+    assert "curiosity: starts at 0; +0.04 a tick, -0.1 a tick while p2 is -1 (exploring)" in out
+    assert "derived needs" not in cli("explain").stdout  # the paper's pet derives none
