@@ -30,7 +30,8 @@ from embodied_pet.validate import parse_seeds
 
 
 def main() -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--body", default="grid")
     p.add_argument("--seeds", default="0-2")
     p.add_argument("--ticks", type=int, default=2000)

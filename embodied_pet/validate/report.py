@@ -214,7 +214,7 @@ def _round(value: float) -> float:
 
 def _fmt(value: Any) -> str:
     if isinstance(value, float):
-        return "" if math.isnan(value) else repr(round(value, 6))
+        return "nan" if math.isnan(value) else repr(round(value, 6))  # nan: no ticks to count
     return str(value)
 
 
