@@ -28,5 +28,6 @@ def hex_colour(need: str) -> str:
 
 
 def activity_colours(library: Any) -> dict[str, RGB]:
-    """Each consummatory activity of a step library (``eating``) in the colour of its need."""
+    """Each consummatory activity of a step library (``eating``) in the colour of its need, the
+    activities its processes declare served by a report of the body (``resting``) too."""
     return {p.activity: need_colour(p.need) for p in library.processes if p.activity}

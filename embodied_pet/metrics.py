@@ -38,7 +38,13 @@ CORNER_REACH = 0.4
 
 @dataclass(frozen=True)
 class ProcessInfo:
-    """What the metrics need of a library's process: its name, need, consummatory activity."""
+    """What the metrics need of a library's process: its name, need, consummatory activity.
+
+    The activity is matched against the episode table's ``activity`` column, the agent's: a
+    process that declares which of the body's reports serve it (``served_by``: resting at a
+    dock, which the body reports as ``eating``) has its ticks there under its own activity, so
+    its efficiency (ticks of its activity / ticks active) and places count them.
+    """
 
     name: str
     need: str

@@ -2,14 +2,15 @@
 
 from __future__ import annotations
 
-from collections.abc import Generator, Sequence
+from collections.abc import Callable, Generator, Mapping, Sequence
+from typing import Any
 
 from embodied_pet.core.arbiter import Arbiter
 from embodied_pet.core.conditions import Tolerance
 from embodied_pet.core.executor import Executor
 from embodied_pet.core.needs import DerivedNeed, DerivedNeeds
 from embodied_pet.core.primitives import Body
-from embodied_pet.core.process import Process
+from embodied_pet.core.process import Process, served_activity
 from embodied_pet.core.trace import Trace
 
 
@@ -62,10 +63,32 @@ class Agent:
         return {n: self.need(n) for n in self.need_names}
 
     def activity(self, body_activity: str) -> str:
-        """What the agent did in the last tick: the body's activity (what it reports), or the
-        activity of the derived need served in the last tick when the body reports no
-        consummatory activity (it is only ``moving`` or ``idle``)."""
-        return self.derived.activity(body_activity)
+        """What the agent did in the last tick, as the episode table, the figures and the
+        overlay say it: the active process's activity when the tick served it (its
+        ``served_by``: resting, when the body reports ``eating`` at a dock while ``rest`` is
+        active), else the activity of the derived need served in the last tick when the body
+        reports no consummatory activity (it is only ``moving`` or ``idle``), else the body's
+        activity (what it reports)."""
+        return self.served(body_activity) or self.derived.activity(body_activity)
+
+    def served(self, body_activity: str, primitives: Mapping[str, Any] | None = None,
+               need: Callable[[str], float] | None = None) -> str:
+        """The active process's activity when the last tick served it (see
+        :class:`~embodied_pet.core.process.ServedBy`), else ``""``.
+
+        Args:
+            body_activity: what the body reported for the tick.
+            primitives, need: where a ``served_by`` condition reads its source after the tick;
+                default this agent's body and needs (an agent over an observed body, the
+                environments' policy, is given the environment's).
+        """
+        active = self.arbiter.active_process
+        process = self.processes[active] if active is not None else None
+        if process is None or process.served_by is None:
+            return ""
+        return served_activity(process, body_activity,
+                               self.body.primitives if primitives is None else primitives,
+                               self.need if need is None else need, self.executor.tolerance)
 
     def tick(self) -> None:
         """One agent tick; afterwards :attr:`path` is the step path that acted in it."""

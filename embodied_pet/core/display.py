@@ -45,7 +45,10 @@ def _header(step: Step, specs: Mapping[str, PrimitiveSpec]) -> str:
 
 def render_tree(process: Process, specs: Mapping[str, PrimitiveSpec]) -> str:
     """The process path of ``process`` as text: steps, goals, anticipations, primitives."""
-    lines = [f"{process.name} process  (need: {process.need})"]
+    served = (f"; served by {process.served_by.describe()}"
+              if process.served_by is not None else "")
+    activity = f", activity: {process.activity}{served}" if process.activity else ""
+    lines = [f"{process.name} process  (need: {process.need}{activity})"]
     for i, step in enumerate(process.path):
         last = i == len(process.path) - 1
         lines.append(("└── " if last else "├── ") + _header(step, specs))

@@ -25,6 +25,14 @@ shared by every library that uses them; a typed condition is the same condition 
 only when there is a bare number to type: a library written typed is left exactly as it is.
 Conditions a step composes at run time (:meth:`~embodied_pet.core.steps.Step.compose`) are the
 step's own code and are not checked.
+
+A process's ``activity`` is what serves its need (``eating``): its efficiency is the share of
+its active ticks with that activity. A body reports only its own activities; a process whose
+activity the body does not know declares which of the body's reports serve it
+(``served_by``, a :class:`~embodied_pet.core.process.ServedBy`): while a ``rest`` process is
+active, the pet at a dock (the body reports ``eating``) is ``resting``, in the episode table
+and everything read from it (the metrics, Fig. 5, the overlay). A ``served_by`` condition is
+checked and typed like a derived need's ``while_``.
 """
 
 from __future__ import annotations
@@ -38,7 +46,7 @@ from embodied_pet.core.conditions import Condition
 from embodied_pet.core.library_checks import LEVEL, Checker, LibraryError
 from embodied_pet.core.needs import DerivedNeed
 from embodied_pet.core.primitives import PrimitiveSpec
-from embodied_pet.core.process import Process
+from embodied_pet.core.process import Process, ServedBy
 from embodied_pet.core.steps import Step
 
 
@@ -50,18 +58,42 @@ class ProcessSpec:
         name: the process's name (``hunger``).
         need: the need it answers.
         path: the steps of the process path, in order (shared step objects).
-        activity: the body's consummatory activity that serves the need (``eating``), used for
-            the process's efficiency; empty when the library names none.
+        activity: the consummatory activity that serves the need (``eating``), used for the
+            process's efficiency; empty when the library names none. Without ``served_by`` it
+            is one the body reports itself.
+        served_by: when a tick of the active process is ``activity`` though the body reports
+            one of its own activities (``ServedBy(("eating",))``: resting at a dock); a name or
+            a tuple of names is short for ``ServedBy(names)``. None: only when the body reports
+            ``activity``.
+
+    Raises:
+        ValueError: ``served_by`` without an ``activity``.
+        TypeError: ``served_by`` is neither a ServedBy nor names.
     """
 
     name: str
     need: str
     path: tuple[Step, ...]
     activity: str = ""
+    served_by: ServedBy | None = None
+
+    def __post_init__(self) -> None:
+        served = self.served_by
+        if served is None:
+            return
+        if isinstance(served, (str, tuple, list)):
+            served = ServedBy(tuple(served) if not isinstance(served, str) else (served,))
+            object.__setattr__(self, "served_by", served)
+        if not isinstance(served, ServedBy):
+            raise TypeError(f"process {self.name}: served_by must be a ServedBy or the body's "
+                             f"activities that serve it, got {served!r}")
+        if not self.activity:
+            raise ValueError(f"process {self.name}: served_by says when a tick is the "
+                             "process's activity, so give it one (activity='resting')")
 
     def make(self) -> Process:
         """A fresh process over the shared steps."""
-        return Process(self.name, self.need, self.path)
+        return Process(self.name, self.need, self.path, self.activity, self.served_by)
 
 
 @dataclass(frozen=True)
@@ -130,6 +162,7 @@ class StepLibrary:
             d if (c := checker.check(d.while_, f"derived need {d.name}", "while_")) is d.while_
             else dataclasses.replace(d, while_=c)
             for d in self.derived_needs)
+        processes = tuple(self._checked_served_by(p, checker) for p in self.processes)
         tops = {id(step) for process in self.processes for step in process.path}
         retyped: list[tuple[Step, Condition, tuple[Condition, ...]]] = []
         for step in self.steps():
@@ -145,9 +178,23 @@ class StepLibrary:
         # no step, a typed one nothing at all).
         if any(a is not b for a, b in zip(derived_needs, self.derived_needs, strict=True)):
             object.__setattr__(self, "derived_needs", derived_needs)
+        if any(a is not b for a, b in zip(processes, self.processes, strict=True)):
+            object.__setattr__(self, "processes", processes)
         for step, goal, anticipations in retyped:
             step.goal = goal
             step.anticipations = anticipations
+
+    @staticmethod
+    def _checked_served_by(process: ProcessSpec, checker: Checker) -> ProcessSpec:
+        """``process`` with its ``served_by`` condition checked, typed where it was a bare
+        number (a new spec) or as it is (the same object)."""
+        served = process.served_by
+        if served is None or served.while_ is None:
+            return process
+        cond = checker.check(served.while_, f"process {process.name}", "served_by.while_")
+        if cond is served.while_:
+            return process
+        return dataclasses.replace(process, served_by=dataclasses.replace(served, while_=cond))
 
     @property
     def needs(self) -> tuple[str, ...]:

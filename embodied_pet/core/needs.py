@@ -56,7 +56,10 @@ class DerivedNeed:
         per_tick_while: the change while ``while_`` holds (< 0 serves the need).
         initial: the value at the start of an episode.
         activity: what the agent is doing while ``while_`` holds (``exploring``), reported when
-            the body reports no consummatory activity of its own.
+            the body reports no consummatory activity of its own. A tick the body does report
+            as consummatory but that serves another process (resting at a dock, which the body
+            calls ``eating``) is the process's to declare: ``ProcessSpec.served_by``, which
+            comes before this.
     """
 
     name: str
@@ -108,7 +111,11 @@ class DerivedNeeds:
 
     def activity(self, body_activity: str) -> str:
         """The body's activity, or the activity of the derived need served in the last tick
-        when the body reports no consummatory activity (it is only ``moving`` or ``idle``)."""
+        when the body reports no consummatory activity (it is only ``moving`` or ``idle``).
+
+        The agent's activity is this unless the active process declares that the tick served
+        it (:meth:`Agent.activity <embodied_pet.core.agent.Agent.activity>`), which only
+        whoever knows the active process can say."""
         if self.serving is not None and body_activity in ("moving", "idle", ""):
             return self.serving.activity or body_activity
         return body_activity

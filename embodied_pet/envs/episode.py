@@ -44,10 +44,13 @@ class EpisodeLog:
         """Append the row of the tick that just passed (runner.step's row)."""
         task = self.task
         assert task.body is not None, "reset the environment first"
+        agent = getattr(self.policy, "agent", None)  # the structural policy's: its process's
+        served = (agent.served(task.body.activity, task.body.primitives, task.need)
+                  if agent is not None else "")
         self.table.append(episode_row(
             task.tick - 1, task.body, task.need, self.needs,
-            getattr(self.policy, "active_process", None), self.processes, task.activity,
-            getattr(self.policy, "path", "")))
+            getattr(self.policy, "active_process", None), self.processes,
+            served or task.activity, getattr(self.policy, "path", "")))
 
     def to_csv(self) -> str:
         """The table as episode.csv holds it."""

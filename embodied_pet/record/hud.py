@@ -42,7 +42,10 @@ class HudState:
         step: the executing step path (``play/S4/S3:p3+p6``).
         tick: the agent tick.
         time: simulated time in s.
-        activity: what the body is doing (``eating``, ``playing``, ``moving``, ``idle``).
+        activity: what the agent did in the tick, as the episode table says it: the body's
+            report (``eating``, ``playing``, ``moving``, ``idle``), or the active process's own
+            activity where the library declares that the report serves it (``resting`` at a
+            dock), or a derived need's (``exploring``); see ``Agent.activity``.
     """
 
     needs: Mapping[str, float]

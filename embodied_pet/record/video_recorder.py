@@ -40,6 +40,10 @@ def hud_state(episode: Watched, thresholds: Mapping[str, Sequence[float]] | None
             just crossed.
         chain: show the active process's steps (all of them, the running ones bright).
         tick: the tick shown; default the last one the agent ran.
+
+    The activity is the agent's (:meth:`~embodied_pet.core.agent.Agent.activity`), the one the
+    episode table writes: resting at a dock while a rest process is active, not the body's
+    ``eating``.
     """
     agent = episode.agent
     active = agent.arbiter.active_process

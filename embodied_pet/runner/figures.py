@@ -21,8 +21,6 @@ from embodied_pet.colours import hex_colour
 PAPER_PROCESSES = (("hunger", "hunger", "eating"), ("play", "play", "playing"))
 """(process, need, consummatory activity) of the paper's pet, the default of both figures."""
 
-_TRIGGER_LABELS = {"hunger": "eat"}  # the paper's Fig. 4 calls the hunger process "eating"
-
 
 Series = Mapping[str, Sequence[float]]
 Occurrences = Mapping[str, Counter[tuple[float, float]]]
@@ -32,7 +30,11 @@ def read_episode(path: Path, processes: Sequence[tuple[str, str, str]],
                  cell: float) -> tuple[dict[str, array], dict[str, Counter[tuple[float, float]]]]:
     """What the figures need from an ``episode.csv``, read in one pass with flat memory: the
     tick, need and process series (compact arrays) and, per consummatory activity, how often
-    it happened at each ``cell``-wide place."""
+    it happened at each ``cell``-wide place.
+
+    The activity is the table's (the agent's): a process's own activity where the library
+    declares which of the body's reports serve it (``resting`` at a dock, which the body calls
+    ``eating``), so Fig. 5 counts it where the table does."""
     needs = list(dict.fromkeys(n for _, n, _ in processes))
     names = ["tick", *needs, *(f"{p}_active" for p, _, _ in processes)]
     series = {name: array("d") for name in names}
@@ -58,6 +60,34 @@ so the figure of a long episode costs no more memory than a short one's and look
 _RC: dict[Any, Any] = {"agg.path.chunksize": 200}
 """Agg rasterises a line in runs of this many vertices: a dense zigzag (a need cycling many
 times across the figure) otherwise holds a cell per pixel it crosses, tens of MB at once."""
+
+PIECE_POINTS = 100
+"""A line of the figures is drawn as pieces of at most this many points, each starting at the
+point where the one before ends. Agg's own chunking (``agg.path.chunksize``) drops the two
+segments around each of its chunk boundaries (matplotlib's ``RendererAgg.draw_path``): a need
+line drawn whole had a gap every 200 vertices. A piece stays under that size, a step line's
+too (twice its points less one vertex), so Agg draws each whole, in as little memory."""
+
+
+def pieces(t: Sequence[float] | np.ndarray, v: Sequence[float] | np.ndarray,
+           size: int = PIECE_POINTS) -> list[tuple[np.ndarray, np.ndarray]]:
+    """``(t, v)`` cut into runs of at most ``size`` points, consecutive runs sharing their
+    boundary point, so that drawn one after another they make the whole line without a gap."""
+    if size < 2:
+        raise ValueError(f"a piece needs at least 2 points, got {size}")
+    t_arr, v_arr = np.asarray(t, float), np.asarray(v, float)
+    n = len(t_arr)
+    if n <= size:
+        return [(t_arr, v_arr)]
+    starts = range(0, n - 1, size - 1)
+    return [(t_arr[a:a + size], v_arr[a:a + size]) for a in starts]
+
+
+def _line(ax: Any, t: Sequence[float] | np.ndarray, v: Sequence[float] | np.ndarray,
+          label: str | None = None, **style: Any) -> None:
+    """Draw a line as :func:`pieces` in one style (``label`` on the first, for the legend)."""
+    for i, (tt, vv) in enumerate(pieces(t, v)):
+        ax.plot(tt, vv, label=label if i == 0 else None, **style)
 
 
 def envelope(t: Sequence[float], v: Sequence[float],
@@ -87,6 +117,20 @@ def changes(t: Sequence[float], v: Sequence[float]) -> tuple[np.ndarray, np.ndar
     return t_arr[idx], v_arr[idx]
 
 
+def trigger_label(process: str) -> str:
+    """The y label of a process's trigger row in Fig. 4: the library's name for the process
+    (``hunger\ntrigger``)."""
+    return f"{process}\ntrigger"
+
+
+def fig5_title(processes: Sequence[tuple[str, str, str]], body: str) -> str:
+    """Fig. 5's title: the library's consummatory activities, ``Occurrences of eating, playing
+    and resting (grid pet)``."""
+    names = list(dict.fromkeys(a for _, _, a in processes if a))
+    activities = " and ".join(filter(None, (", ".join(names[:-1]), names[-1]))) if names else "-"
+    return f"Occurrences of {activities} ({body} pet)"
+
+
 def fig4_needs(series: Series, thresholds: Mapping[str, Sequence[float]], path: Path,
                title: str = "",
                processes: Sequence[tuple[str, str, str]] = PAPER_PROCESSES) -> None:
@@ -109,7 +153,7 @@ def _draw_fig4(series: Series, thresholds: Mapping[str, Sequence[float]], path: 
     ax = axes[0]
     for need in needs:
         colour = hex_colour(need)
-        ax.plot(*envelope(t, series[need]), color=colour, lw=1.2, label=need)
+        _line(ax, *envelope(t, series[need]), color=colour, lw=1.2, label=need)
         for level in thresholds.get(need, ()):
             ax.axhline(level, color=colour, lw=0.6, ls="--", alpha=0.6)
     ax.set_ylim(-0.02, 1.02)
@@ -117,10 +161,11 @@ def _draw_fig4(series: Series, thresholds: Mapping[str, Sequence[float]], path: 
     ax.legend(loc="upper right", ncols=len(needs), fontsize=8)
     ax.set_title(title or "Needs and process triggers")
     for ax, (name, need, _) in zip(axes[1:], processes, strict=True):
-        ax.step(*changes(t, series[f"{name}_active"]), where="post", color=hex_colour(need))
+        _line(ax, *changes(t, series[f"{name}_active"]), drawstyle="steps-post",
+              color=hex_colour(need))
         ax.set_ylim(-0.2, 1.2)
         ax.set_yticks([0, 1])
-        ax.set_ylabel(f"{_TRIGGER_LABELS.get(name, name)}\ntrigger")
+        ax.set_ylabel(trigger_label(name))
     axes[-1].set_xlabel("tick")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -133,7 +178,8 @@ def fig5_occurrences(counts: Occurrences, food: Sequence[tuple[float, float]],
                      title: str = "",
                      processes: Sequence[tuple[str, str, str]] = PAPER_PROCESSES) -> None:
     """Where the agent ate (purple) and played (red), or did each process's consummatory
-    activity in its need's colour: circle area grows with the count at a place.
+    activity in its need's colour: circle area grows with the count at a place; the legend
+    gives each activity's ticks (an activity that never happened too, at 0).
 
     Transit (moving, idle) is left out. ``counts``: per activity, ticks per place (see
     :func:`read_episode`); ``extent`` is (xmin, xmax, ymin, ymax); ``walls`` are rectangles
@@ -151,6 +197,9 @@ def fig5_occurrences(counts: Occurrences, food: Sequence[tuple[float, float]],
             sizes = [600.0 * c / biggest for c in cnt.values()]
             ax.scatter(px, py, s=sizes, color=colour, alpha=0.45, edgecolors="none",
                        label=f"{activity} ({sum(cnt.values())} ticks)")
+        else:  # in the legend all the same: the title names it, the legend says it never was
+            ax.scatter([], [], s=60, color=colour, alpha=0.45, edgecolors="none",
+                       label=f"{activity} (0 ticks)")
     fx, fy = zip(*food)
     ax.scatter(fx, fy, marker="x", color="black", s=60, label="food")
     ax.set_xlim(extent[0], extent[1])

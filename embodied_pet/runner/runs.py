@@ -99,7 +99,7 @@ class ArtifactFolder(Folder, Protocol):
 def write_artifacts(ep: Episode, folder: ArtifactFolder) -> None:
     """config.json, the figures (from the streamed episode.csv) and what the body adds
     (model.xml); episode.csv and trace.jsonl are already written."""
-    from embodied_pet.runner.figures import fig4_needs, fig5_occurrences, read_episode
+    from embodied_pet.runner.figures import fig4_needs, fig5_occurrences, fig5_title, read_episode
 
     folder.write_json("config.json", resolved_config(ep))
     body_name = ep.body_name
@@ -109,9 +109,7 @@ def write_artifacts(ep: Episode, folder: ArtifactFolder) -> None:
     fig4_needs(series, ep.thresholds, folder.file("fig4_needs.png"),
                title=f"Needs and process triggers ({body_name} pet, seed {ep.config['seed']})",
                processes=processes)
-    names = [p.activity for p in ep.library.processes if p.activity]
-    activities = " and ".join(filter(None, (", ".join(names[:-1]), names[-1]))) if names else "-"
     fig5_occurrences(counts, geo["food"], geo["extent"], folder.file("fig5_occurrences.png"),
-                     walls=geo["walls"], title=f"Occurrences of {activities} ({body_name} pet)",
+                     walls=geo["walls"], title=fig5_title(processes, body_name),
                      processes=processes)
     ep.body.write_artifacts(folder)

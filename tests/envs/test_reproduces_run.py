@@ -123,3 +123,21 @@ def test_a_librarys_derived_needs_are_the_environments_and_reproduce_the_run() -
     assert "curiosity" in table.columns
     assert "exploring" in table.column("activity")
     assert table.to_csv() == expected.to_csv()
+
+
+@pytest.mark.parametrize("body", ["grid", "mujoco"])
+def test_a_process_served_by_a_body_activity_is_the_same_in_the_env_as_in_a_run(body):
+    """The rest library declares ``served_by``: the env's table names resting where run does."""
+    import gymnasium
+
+    from embodied_pet import config, runner
+    from embodied_pet.envs import StructuralPolicy, play
+
+    lib = str(Path(__file__).parents[1] / "validate" / "libs" / "rest.py")
+    cfg = config.validate(config.resolve({"body": body, "ticks": 300, "seed": 1}, lib))
+    ran = runner.simulate(cfg).table.to_csv()
+    env = gymnasium.make("embodied_pet/Pet-v0", body=body, ticks=300, library=lib)
+    played = play(env, StructuralPolicy(config=cfg), seed=1)
+    env.close()
+    assert played.table.to_csv() == ran
+    assert "resting" in ran
