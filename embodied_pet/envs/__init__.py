@@ -3,7 +3,7 @@
 Importing this package registers the Gymnasium id ``embodied_pet/Pet-v0``::
 
     import gymnasium, embodied_pet.envs
-    env = gymnasium.make("embodied_pet/Pet-v0", body="grid")
+    env = gymnasium.make("embodied_pet/Pet-v0")  # the MuJoCo pet; body= names another
 
 The dm_env side is :func:`embodied_pet.suite.load`. Both step one :class:`PetTask`; the
 structural agent drives either through :class:`StructuralPolicy`.

@@ -2,10 +2,11 @@
 
 ``embodied-pet validate`` wraps :func:`validate`; use it from your own tests::
 
+    from embodied_pet.bodies.registry import DEFAULT_BODIES
     from embodied_pet.validate import validate
 
     def test_my_steps_are_reusable_on_both_bodies():
-        report = validate(library="my_pkg.steps:LIBRARY", bodies=("grid", "mujoco"),
+        report = validate(library="my_pkg.steps:LIBRARY", bodies=DEFAULT_BODIES,
                           seeds=range(2), ticks=600)
         assert report.passed, report.summary()
 """

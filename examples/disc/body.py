@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from embodied_pet.bodies.contract import FigureGeometry, Folder, Reporter, Violation
+from embodied_pet.bodies.movement import Movement
 from embodied_pet.bodies.mujoco import odor
 from embodied_pet.core.needs import Need
 from embodied_pet.core.outcomes import Amplitude, Result, Vector, change_of
@@ -85,7 +86,7 @@ class DiscBody:
         self.report: Reporter | None = None
         self.violations: list[Violation] = []
         self._watcher: Callable[[], None] | None = None
-        self._command = [0, 0]
+        self._movement = Movement()
         self._results = {sym: _RESULTS[1] for sym in PRIMITIVE_AXES}
         self._sense()
         self._p2 = change_of(0.0)
@@ -94,7 +95,7 @@ class DiscBody:
             "p8": lambda: Vector(*self.heading), "p9": lambda: self._p9}
         for sym in PRIMITIVE_AXES:
             functions[sym] = functools.partial(self._results.__getitem__, sym)  # set in place
-        initiators = {sym: (lambda a=a: self._initiate(a)) for sym, a in PRIMITIVE_AXES.items()}
+        initiators = self._movement.initiators(PRIMITIVE_AXES)
         self.primitives: dict[str, Primitive] = bind(PRIMITIVES, functions, initiators)
 
     # -- the Body protocol ------------------------------------------------------------------
@@ -113,8 +114,7 @@ class DiscBody:
     def tick(self) -> None:
         """Drive the initiated direction for a tick, then charge, play, sense."""
         s, d = self.settings, self._d
-        cx, cy = self._command
-        self._command = [0, 0]
+        cx, cy = self._movement.take()
         if self.soc <= 0.0:  # an empty battery drives nothing: every initiated axis is blocked
             for sym, (ax, ay) in PRIMITIVE_AXES.items():
                 if (ax and ax == cx) or (ay and ay == cy):
@@ -195,11 +195,6 @@ class DiscBody:
         self.physics.free()
 
     # -- internals --------------------------------------------------------------------------
-    def _initiate(self, axis: tuple[int, int]) -> None:
-        if axis[0]:
-            self._command[0] = axis[0]
-        if axis[1]:
-            self._command[1] = axis[1]
 
     def _xy(self) -> tuple[float, float]:
         q = self._d.qpos

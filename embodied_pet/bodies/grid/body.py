@@ -17,6 +17,7 @@ from typing import Any
 
 from embodied_pet.bodies.contract import FigureGeometry, Folder, Reporter, Violation
 from embodied_pet.bodies.grid.world import Cell, GridLayout, GridWorld
+from embodied_pet.bodies.movement import Movement
 from embodied_pet.core.needs import Need
 from embodied_pet.core.outcomes import Amplitude, Result, Vector, change_of
 from embodied_pet.core.primitives import Primitive, bind
@@ -74,7 +75,7 @@ class GridBody:
         self.tick_count = 0
         self.heading: Cell = (1, 0)
         self.activity = "idle"
-        self._command = [0, 0]
+        self._movement = Movement()
         self._results = {s: _RESULTS[1] for s in _AXIS}
         self._p1 = Amplitude(self._food_smell())
         self._p2 = change_of(0.0)
@@ -85,7 +86,7 @@ class GridBody:
             "p9": self._toy_direction,
             **{s: partial(self._results.__getitem__, s) for s in _AXIS},  # updated in place
         }
-        initiators = {s: (lambda a=a: self._initiate(a)) for s, a in _AXIS.items()}
+        initiators = self._movement.initiators(_AXIS)
         self.primitives: dict[str, Primitive] = bind(PRIMITIVES, functions, initiators)
 
     # -- the Body protocol ------------------------------------------------------------------
@@ -162,16 +163,9 @@ class GridBody:
         """Nothing to free."""
 
     # -- internals --------------------------------------------------------------------------
-    def _initiate(self, axis: Cell) -> None:
-        """Add an axis to this tick's movement (initiating an axis twice moves one cell)."""
-        if axis[0]:
-            self._command[0] = axis[0]
-        if axis[1]:
-            self._command[1] = axis[1]
 
     def _move(self) -> bool:
-        dx, dy = self._command
-        self._command = [0, 0]
+        dx, dy = self._movement.take()
         if dx == 0 and dy == 0:
             return False
         x, y = self.cell

@@ -35,6 +35,7 @@ import mujoco
 import numpy as np
 
 from embodied_pet.bodies.contract import FigureGeometry, Folder, Reporter
+from embodied_pet.bodies.movement import Movement
 from embodied_pet.bodies.mujoco import odor, watchdog
 from embodied_pet.bodies.mujoco.battery import Battery
 from embodied_pet.bodies.mujoco.controller import Drive, heading_of
@@ -118,7 +119,7 @@ class MujocoBody:
         self.tick_count = 0
         self.drive_joules = 0.0  # energy the drive has drawn so far (for calibration)
         self.activity = "idle"
-        self._command = [0, 0]
+        self._movement = Movement()
         self._results = {sym: _RESULTS[1] for sym in AXES}
         self.odor_noise = s.odor_noise  # the sensor noise now (a fault may raise it for a while)
         self.report: Reporter | None = None  # trace events
@@ -131,7 +132,7 @@ class MujocoBody:
             "p8": lambda: self._p8, "p9": lambda: self._p9}
         for sym in AXES:
             functions[sym] = functools.partial(self._results.__getitem__, sym)
-        initiators = {sym: functools.partial(self._initiate, a) for sym, a in AXES.items()}
+        initiators = self._movement.initiators(AXES)
         self.primitives: dict[str, Primitive] = bind(PRIMITIVES, functions, initiators)
 
     def _resolve(self, m: mujoco.MjModel) -> None:
@@ -175,8 +176,7 @@ class MujocoBody:
         s = self.settings
         for fault in self._faults.before(self.tick_count):
             self._report("fault", fault)
-        cx, cy = self._command
-        self._command = [0, 0]
+        cx, cy = self._movement.take()
         if self.battery.soc <= 0.0:  # an empty battery drives nothing
             for sym, (ax, ay) in AXES.items():
                 if (ax and ax == cx) or (ay and ay == cy):
@@ -270,11 +270,6 @@ class MujocoBody:
         self.physics.free()
 
     # -- internals --------------------------------------------------------------------------
-    def _initiate(self, axis: tuple[int, int]) -> None:
-        if axis[0]:
-            self._command[0] = axis[0]
-        if axis[1]:
-            self._command[1] = axis[1]
 
     def _sample(self, noses: list[list[float]], sources: list[tuple[float, float]],
                 reach: float, routes: list[list[float]]) -> tuple[list[float], list[float]]:
