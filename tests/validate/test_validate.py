@@ -217,7 +217,8 @@ def test_the_video_of_the_worst_episode_is_that_very_episode(tmp_path):
 @pytest.mark.parametrize("body", ["grid", "mujoco"])
 def test_the_example_library_runs_and_explains(tmp_path, body):
     res = cli("explain", "--library", str(EXAMPLE))
-    assert res.returncode == 0 and "explore process  (need: curiosity)" in res.stdout
+    assert res.returncode == 0 and "explore process  (need: curiosity, activity: exploring)" \
+        in res.stdout
     assert "S5  goal curiosity is 0" in res.stdout and "p8 is matches(p9)  ->  S3" in res.stdout
     out = tmp_path / "run"
     res = cli("run", "--library", str(EXAMPLE), "--body", body, "--ticks", "400", "--out",
