@@ -6,9 +6,9 @@ and a run of the same body, room and seed agree exactly (:func:`from_run_folder`
 
 Per-step figures follow the core's definitions (``core/executor.py``): an *attempt* is a step
 entry that is not a maintenance run; success rate = done / (done + failed) over attempts (a
-preempted attempt had no chance to finish); reach rate = done / attempts (how often the goal was
-reached before the step was left in any way); ticks-to-goal are the ``ticks`` of the attempts
-that were done.
+preempted attempt had no chance to finish); reach rate = done / the attempts not preempted (how
+often the goal was reached when the step was not cut short by the arbiter or the episode's end);
+ticks-to-goal are the ``ticks`` of the attempts that were done.
 """
 
 from __future__ import annotations

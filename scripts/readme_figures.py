@@ -177,6 +177,8 @@ def main() -> int:
                     help="measure these figures again (minutes) into docs/figures.json")
     ap.add_argument("--check", action="store_true", help="exit 1 if the README is stale")
     args = ap.parse_args()
+    if args.measure and args.check:
+        ap.error("--check changes nothing; --measure records new figures: give one of them")
     if args.measure:
         data = json.loads(MEASURED.read_text()) if MEASURED.exists() else {}
         for name in args.measure:

@@ -105,6 +105,9 @@ def _check_unchanged(name: str, ran: dict[str, str]) -> None:
     Raises:
         ConfigError: the file changed (or is gone), naming it and the way out.
     """
+    if not (isinstance(ran.get("path"), str) and isinstance(ran.get("sha256"), str)):
+        raise ConfigError(f"the run's library_source {ran!r} is not a path and a sha256; fix "
+                          "config.json or give --library")
     libraries.load_library(name)
     now = libraries.source(name)
     if now is None or now.get("sha256") != ran.get("sha256"):

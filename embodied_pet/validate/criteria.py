@@ -16,11 +16,11 @@ A criterion is a metric of ``episodes.csv`` (``play.efficiency``), a comparison 
     "play.efficiency" = ">= 0.4"
 
 A narrower scope replaces a broader one's criterion on the same metric, and a named metric
-replaces a wildcard for that metric (``"rest.efficiency" = ">= 0"`` narrows the default
+replaces a wildcard of the same or a broader scope for that metric (``"rest.efficiency" = ">= 0"`` narrows the default
 ``*.efficiency > 0`` for ``rest`` alone, with no ``replace``).
 
 Step-level metrics are allowed too: ``<step>.success_rate`` (done / (done + failed)) and
-``<step>.reach_rate`` (done / attempts) of each step of the library, per episode
+``<step>.reach_rate`` (done / the attempts not preempted) of each step of the library, per episode
 (``"S6.success_rate" = ">= 0.9"``); an episode whose step never finished an attempt has NaN
 there, which breaks the criterion.
 """
@@ -197,16 +197,22 @@ def effective(criteria: Iterable[Criterion], body: str, room: str) -> list[Crite
 def broken(criteria: Iterable[Criterion], body: str, room: str,
            row: Mapping[str, Any]) -> list[tuple[Criterion, str, Any]]:
     """The (criterion, metric, value) an episode of ``body`` in ``room`` breaks: each metric is
-    judged by the narrowest scope's criterion, and a named one beats a wildcard."""
+    judged by the narrowest scope's criterion; in a scope at least as narrow, a named one beats
+    a wildcard."""
     chosen = effective(criteria, body, room)
-    named = {c.metric for c in chosen if "*" not in c.metric}
+    named = {c.metric: _rank(c) for c in chosen if "*" not in c.metric}
     out = []
     for c in chosen:
         for metric, value in c.check(row):
-            if "*" in c.metric and metric in named:
-                continue  # narrowed by name
+            if "*" in c.metric and named.get(metric, -1) >= _rank(c):
+                continue  # narrowed by name, in a scope at least as narrow
             out.append((c, metric, value))
     return out
+
+
+def _rank(c: Criterion) -> int:
+    """How narrow a criterion's scope is: 0 every episode, 1 a body, 2 a body's room."""
+    return (c.body is not None) + (c.room is not None)
 
 
 def unknown_metrics(criteria: Iterable[Criterion], row: Mapping[str, Any]) -> list[str]:

@@ -24,7 +24,8 @@ def _bodies(report: Any) -> list[str]:
 
 
 def success_heatmap(report: Any, path: Path) -> bool:
-    """Steps (rows) x bodies (columns): the pooled reach rate (done / attempts), in each cell."""
+    """Steps (rows) x bodies (columns): the pooled reach rate (done / the attempts not
+    preempted), in each cell."""
     rows = report.parity()
     bodies = _bodies(report)
     if not rows:

@@ -200,7 +200,8 @@ def _sections(report: Any) -> list[tuple[str, str, Table]]:
           f"need was satisfied, a higher process preempted it or it yielded, or the episode "
           f"ended), success rate (done / (done + failed)) and reach rate (done / the attempts "
           f"not preempted), pooled over a body's episodes, and median ticks to the goal; a rate "
-          f"over fewer than {report.min_attempts} attempts says too little. Flagged where a body's "
+          f"over fewer than {report.min_attempts} attempts (success: finished ones; reach: ones "
+          f"not preempted) says too little. Flagged where a body's "
           f"success or reach rate is more than {report.parity_margin:g} below the best body's"
           + (" (a flag fails the sweep: --parity fail)." if report.parity_gate else ".")),
          parity_table(report)),

@@ -54,3 +54,11 @@ def test_a_misspelt_metric_is_refused_naming_the_nearest_and_every_valid_one(tmp
 def test_a_step_that_never_finished_has_nan_which_breaks_its_criterion():
     row = {**ROW, "S9.success_rate": math.nan}
     assert broken((Criterion("S9.success_rate", ">=", 0.0),), "grid", "open", row)
+
+
+def test_a_named_metric_does_not_override_a_wildcard_of_a_narrower_scope():
+    criteria = (Criterion("play.efficiency", ">=", 0.0),
+                Criterion("*.efficiency", ">", 0.5, "grid", "open"))
+    row = {**ROW, "hunger.efficiency": 0.6, "play.efficiency": 0.2}
+    assert [m for _, m, _ in broken(criteria, "grid", "open", row)] == ["play.efficiency"]
+    assert broken(criteria, "mujoco", "default", row) == []
