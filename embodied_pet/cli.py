@@ -7,16 +7,15 @@ from __future__ import annotations
 import argparse
 import contextlib
 import logging
+import os
 import signal
 import sys
-import threading
 import time
 import traceback
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, NoReturn
 
-from embodied_pet import __version__
+from embodied_pet import __version__, interrupts, plugins
 from embodied_pet import config as config_mod
 from embodied_pet.bodies import registry
 from embodied_pet.bodies.kind import BodyKind
@@ -25,12 +24,12 @@ from embodied_pet.errors import (
     EXIT_BAD_INPUT,
     EXIT_SIMULATION,
     EXIT_UNEXPECTED,
+    EXIT_USER_CODE,
     ConfigError,
     Interrupted,
     SimulationError,
 )
 
-STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 WEB_VIEWER = ("http://127.0.0.1:9090/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A9876%2Fproxy"
               "&renderer=webgl")
 """The web viewer that ``rerun --serve-web`` hosts, with WebGL (WebGPU on a software
@@ -119,7 +118,7 @@ def _add_run_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--fault", action="append", metavar="NAME@TICK",
                    help="inject a fault at a tick (repeatable), into a body that has faults: "
                         + "; ".join(f"{b}: {', '.join(f)}" for b, f in faults.items())
-                        + " (see the README)")
+                        + " (added to the faults --config gives; see the README)")
     p.add_argument("--keep-failed", action="store_true",
                    help="keep a failed run's partial folder as <out>.failed/ with the trace so "
                         "far and failure.json")
@@ -257,7 +256,7 @@ class _Progress:
 def _explain(args: argparse.Namespace) -> int:
     from embodied_pet.core.display import render_derived, render_policies, render_tree
 
-    library = config_mod.load_library(args.library or config_mod.DEFAULT_LIBRARY)
+    library = config_mod.load_library(_library(args))
     for process in library.make_processes():
         print(render_tree(process, library.primitives))
         print()
@@ -266,6 +265,14 @@ def _explain(args: argparse.Namespace) -> int:
         print()
         print(render_derived(library.derived_needs))
     return 0
+
+
+def _library(args: argparse.Namespace) -> str:
+    """``--library``, or the default library when it is not given (never when it is empty)."""
+    if args.library is not None and not args.library.strip():
+        raise ConfigError(f"--library {args.library!r} names nothing; give 'module:attr' or "
+                          "'path/to/file.py:attr', or leave --library out for the paper's pet")
+    return args.library or config_mod.DEFAULT_LIBRARY
 
 
 def _compare(args: argparse.Namespace) -> int:
@@ -299,7 +306,7 @@ def _validate(args: argparse.Namespace) -> int:
     seeds = parse_seeds(args.seeds)
     bar = _Progress(args.quiet, "episode", "validate")
     try:
-        report = validate(library=args.library or config_mod.DEFAULT_LIBRARY, bodies=names,
+        report = validate(library=_library(args), bodies=names,
                           rooms=rooms, seeds=seeds, ticks=args.ticks, workers=args.workers,
                           backend=args.backend, ray_address=args.ray_address,
                           criteria=args.criteria, videos=args.videos, out=args.out,
@@ -330,34 +337,61 @@ def _run(args: argparse.Namespace) -> int:
         bar.close()
     assert ep.folder is not None
     out = ep.folder
-    print(f"run folder: {out}")
-    for name in sorted(p.name for p in out.iterdir()):
-        print(f"  {out / name}")
-    if (out / "recording.rrd").exists():
-        rrd = out / "recording.rrd"
-        print(f"open the recording with:  rerun {rrd}")
-        print(f"no display? serve it to a browser:  rerun --serve-web --bind 127.0.0.1 {rrd}  "
-              f"then open {WEB_VIEWER}")
+    try:
+        print(f"run folder: {out}")
+        for name in sorted(p.name for p in out.iterdir()):
+            print(f"  {out / name}")
+        if (out / "recording.rrd").exists():
+            rrd = out / "recording.rrd"
+            print(f"open the recording with:  rerun {rrd}")
+            print(f"no display? serve it to a browser:  rerun --serve-web --bind 127.0.0.1 "
+                  f"{rrd}  then open {WEB_VIEWER}")
+    except Interrupted as stop:
+        stop.add_note(f"kept the complete run in {out}")
+        raise
     return 0
 
 
-@contextlib.contextmanager
-def _signals_stop_the_run() -> Iterator[None]:
-    """SIGINT, SIGTERM and SIGHUP raise :class:`Interrupted` (like Ctrl-C) while the command
-    runs, so every one of them stops the workers and ffmpeg and removes the temporary folder."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
+class _Stdout:
+    """Standard output for a command whose writes cannot fail it: a failure to print (a full
+    disk, a closed pipe) is not a failed run. It is remembered, said once on stderr at the end,
+    and the command keeps its own exit code."""
 
-    def stop(signum: int, _frame: object) -> None:
-        raise Interrupted(signum)
+    def __init__(self, real: Any) -> None:
+        self.real = real
+        self.failed: OSError | None = None
 
-    previous = {s: signal.signal(s, stop) for s in STOP_SIGNALS}
-    try:
-        yield
-    finally:
-        for s, handler in previous.items():
-            signal.signal(s, handler)
+    def write(self, text: str) -> int:
+        if self.failed is None:
+            try:
+                return int(self.real.write(text))
+            except OSError as exc:
+                self.failed = exc
+        return len(text)
+
+    def flush(self) -> None:
+        if self.failed is None:
+            try:
+                self.real.flush()
+            except OSError as exc:
+                self.failed = exc
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.real, name)
+
+    def end(self) -> None:
+        """Flush; after a failure, say so (not for a closed pipe: ``| head`` is no error) and
+        point the descriptor at /dev/null so that Python's own last flush cannot fail."""
+        self.flush()
+        if self.failed is None:
+            return
+        if not isinstance(self.failed, BrokenPipeError):
+            print(f"embodied-pet: could not write to standard output ({_one_line(self.failed)});"
+                  " the command itself finished", file=sys.stderr)
+        with contextlib.suppress(OSError, ValueError, AttributeError):
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, self.real.fileno())
+            os.close(devnull)
 
 
 def _one_line(exc: BaseException) -> str:
@@ -366,19 +400,43 @@ def _one_line(exc: BaseException) -> str:
     return text + "".join(f"; {n}" for n in notes)
 
 
-def _unexpected(exc: BaseException) -> int:
+def _bug(exc: BaseException) -> str:
     frames = traceback.extract_tb(exc.__traceback__)[-3:]
-    print("embodied-pet: unexpected error (this is a bug in embodied-pet; please report it with "
-          "the command you ran, and run it with --debug for the full traceback):",
-          file=sys.stderr)
-    print("".join(traceback.format_list(frames)).rstrip(), file=sys.stderr)
-    print(f"{type(exc).__name__}: {_one_line(exc)}", file=sys.stderr)
-    return EXIT_UNEXPECTED
+    return ("embodied-pet: unexpected error (this is a bug in embodied-pet; please report it with "
+            "the command you ran, and run it with --debug for the full traceback):\n"
+            + "".join(traceback.format_list(frames)).rstrip()
+            + f"\n{type(exc).__name__}: {_one_line(exc)}")
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Entry point; returns the exit code (see :mod:`embodied_pet.errors`)."""
-    argv = sys.argv[1:] if argv is None else argv
+def failure(exc: BaseException) -> tuple[int, str]:
+    """The exit code and the message for a command that ended in ``exc``.
+
+    A stop signal decides first (whatever it made a library raise), then the project's own
+    errors (bad input, a failed simulation), then the user's code (a step library or a plug-in
+    body that raised, or called ``sys.exit``), then the file system; anything else is a bug.
+    """
+    signum = exc.signum if isinstance(exc, Interrupted) else interrupts.received()
+    if signum:
+        kept = [n for n in getattr(exc, "__notes__", ()) if n.startswith("kept ")]
+        return 128 + signum, (f"embodied-pet: interrupted ({signal.Signals(signum).name}); "
+                              + (kept[0] if kept else "nothing was written"))
+    if isinstance(exc, (ConfigError, LibraryError)):
+        return EXIT_BAD_INPUT, f"embodied-pet: error: {_one_line(exc)}"
+    if isinstance(exc, SimulationError):
+        return EXIT_SIMULATION, f"embodied-pet: the simulation failed: {_one_line(exc)}"
+    blamed = plugins.blame(exc)
+    if blamed is not None:
+        kept = [n for n in getattr(exc, "__notes__", ()) if n.startswith("kept ")]
+        return EXIT_USER_CODE, (f"embodied-pet: {blamed}" + "".join(f"; {k}" for k in kept)
+                                + "; --debug shows the traceback")
+    if isinstance(exc, KeyboardInterrupt):
+        return 128 + signal.SIGINT, "embodied-pet: interrupted (SIGINT); nothing was written"
+    if isinstance(exc, OSError):  # a file or folder the user named or must fix
+        return EXIT_BAD_INPUT, f"embodied-pet: error: {_one_line(exc)}"
+    return EXIT_UNEXPECTED, _bug(exc)
+
+
+def _command(argv: list[str]) -> int:
     if not argv:  # the usage, not a two-minute showcase: that is `embodied-pet run`
         parser().print_help()
         return 0
@@ -387,29 +445,42 @@ def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     logging.getLogger("absl").setLevel(logging.ERROR)  # dm_control.mjcf's parser warnings
     commands = {"explain": _explain, "validate": _validate, "run": _run, "compare": _compare}
-    with _signals_stop_the_run():
-        if args.debug:
-            return commands[args.command](args)
-        try:
-            return commands[args.command](args)
-        except (ConfigError, LibraryError) as exc:
-            print(f"embodied-pet: error: {_one_line(exc)}", file=sys.stderr)
-            return EXIT_BAD_INPUT
-        except SimulationError as exc:
-            print(f"embodied-pet: the simulation failed: {_one_line(exc)}", file=sys.stderr)
-            return EXIT_SIMULATION
-        except KeyboardInterrupt as exc:
-            code = exc.exit_code if isinstance(exc, Interrupted) else 128 + signal.SIGINT
-            name = signal.Signals(code - 128).name
-            kept = [n for n in getattr(exc, "__notes__", ()) if n.startswith("kept ")]
-            print(f"embodied-pet: interrupted ({name}); "
-                  + (kept[0] if kept else "nothing was written"), file=sys.stderr)
-            return code
-        except OSError as exc:  # a file or folder the user named or must fix
-            print(f"embodied-pet: error: {_one_line(exc)}", file=sys.stderr)
-            return EXIT_BAD_INPUT
-        except Exception as exc:  # noqa: BLE001 - the last resort: a bug, reported as one
-            return _unexpected(exc)
+    return commands[args.command](args)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the exit code (see :mod:`embodied_pet.errors`).
+
+    Every failure ends as one line on stderr with its code; ``--debug`` adds the full traceback
+    and changes nothing else.
+    """
+    argv = sys.argv[1:] if argv is None else argv
+    debug = "--debug" in argv
+    out = _Stdout(sys.stdout)
+    sys.stdout = out  # type: ignore[assignment]
+    try:
+        with interrupts.handled():
+            return _command(argv)
+    except SystemExit as exc:
+        if plugins.blame(exc) is None:
+            raise  # argparse: --help, --version, a usage error
+        return _report(exc, debug)
+    except BaseException as exc:  # noqa: BLE001 - each kind has its code and line
+        return _report(exc, debug)
+    finally:
+        sys.stdout = out.real
+        out.end()
+
+
+def _report(exc: BaseException, debug: bool) -> int:
+    """Print the failure's line (and under ``debug`` its traceback first); a second signal
+    meanwhile changes nothing."""
+    with interrupts.held():
+        code, line = failure(exc)
+        if debug:
+            traceback.print_exception(exc, file=sys.stderr)
+        print(line, file=sys.stderr)
+    return code
 
 
 if __name__ == "__main__":

@@ -9,6 +9,9 @@ code   meaning
 2      bad input: arguments, config, step library, models, environment variables, a run
        folder that cannot be written (a file in the way, read-only, full disk)
 3      the simulation failed: it diverged, the pet tipped over or left the room
+4      the user's code failed: a step library's step or a plug-in body raised (or called
+       ``sys.exit``) while the episode ran; the line names the plug-in, the step, the
+       exception and its file:line
 129    interrupted by SIGHUP (the terminal closed)
 130    interrupted by Ctrl-C (SIGINT)
 143    interrupted by SIGTERM (``docker stop``, systemd, CI cancellation)
@@ -23,6 +26,7 @@ from collections.abc import Iterable
 EXIT_UNEXPECTED = 1
 EXIT_BAD_INPUT = 2
 EXIT_SIMULATION = 3
+EXIT_USER_CODE = 4
 
 
 class ConfigError(ValueError):

@@ -14,14 +14,20 @@ import hashlib
 import importlib
 import importlib.util
 import sys
+import traceback
 from pathlib import Path
 from typing import TypeVar
 
-from embodied_pet.errors import ConfigError
+from embodied_pet.core.steps import Step
+from embodied_pet.errors import ConfigError, Interrupted
 
 T = TypeVar("T")
 
 _LOADED: dict[tuple[str, str], object] = {}
+_ROOTS: dict[Path, tuple[str, str]] = {}
+"""Where each loaded plug-in's own code lies (its file, or its package's folder) -> (what, name),
+so an exception can be told to be the plug-in's (:func:`blame`)."""
+_OURS = Path(__file__).resolve().parent
 
 
 def is_file_spec(where: str) -> bool:
@@ -101,7 +107,55 @@ def load(name: str, what: str, kind: type[T], default_attr: str) -> T:
         raise ConfigError(f"{what} {name!r} is of type {type(found).__name__}, not a "
                           f"{kind.__name__} ({label})")
     _LOADED[(what, name)] = found
+    root = _root(where)
+    if root is not None and not root.is_relative_to(_OURS):
+        _ROOTS[root] = (what, name)
     return found
+
+
+def _root(where: str) -> Path | None:
+    """The file or package folder a plug-in's code is in (the top-level package for a module)."""
+    if is_file_spec(where):
+        path = Path(where).expanduser().resolve()
+        return path if path.is_dir() or not (path.parent / "__init__.py").is_file() \
+            else path.parent
+    top = sys.modules.get(where.split(".")[0])
+    paths = list(getattr(top, "__path__", ()))
+    found = paths[0] if paths else getattr(top, "__file__", None)
+    return Path(found).resolve() if found else None
+
+
+def blame(exc: BaseException) -> str | None:
+    """One line saying which loaded plug-in's code raised ``exc`` and where, or None when the
+    exception did not come from a plug-in's code (a signal never does).
+
+    The line names the plug-in (``library 'my_lib.py:LIBRARY'``), the step whose code ran (the
+    innermost :class:`Step` method on the stack), the exception and the plug-in's innermost
+    ``file:line``; ``SystemExit`` reads as the ``sys.exit`` call it was.
+    """
+    if isinstance(exc, Interrupted) or not _ROOTS:
+        return None
+    frames = list(traceback.walk_tb(exc.__traceback__))
+    owner: tuple[str, str] | None = None
+    where = ""
+    for frame, line in reversed(frames):
+        path = Path(frame.f_code.co_filename)
+        hit = next((v for root, v in _ROOTS.items()
+                    if path == root or path.is_relative_to(root)), None)
+        if hit is not None:
+            owner, where = hit, f"{path.name}:{line}"
+            break
+    if owner is None:
+        return None
+    step = next((f.f_locals["self"].name for f, _ in reversed(frames)
+                 if isinstance(f.f_locals.get("self"), Step)), None)
+    if isinstance(exc, SystemExit):
+        what = f"called sys.exit({exc.code!r})"
+    else:
+        text = " ".join(str(exc).split())
+        what = f"raised {type(exc).__name__}" + (f": {text}" if text else "")
+    return (f"{owner[0]} {owner[1]!r}: " + (f"step {step} " if step else "") + f"{what} "
+            f"({where})")
 
 
 def _import(where: str, name: str, what: str) -> object:
@@ -112,9 +166,10 @@ def _import(where: str, name: str, what: str) -> object:
     except ModuleNotFoundError as exc:
         raise ConfigError(f"{what} {name!r}: no module named {exc.name!r} (give 'module:attr' "
                           "with the module importable, or 'path/to/file.py:attr')") from None
-    except Exception as exc:  # noqa: BLE001 - a user's plug-in may raise anything
-        raise ConfigError(f"{what} {name!r}: importing {where!r} failed: "
-                          f"{type(exc).__name__}: {exc}") from None
+    except Interrupted:
+        raise
+    except BaseException as exc:  # noqa: BLE001 - a user's plug-in may raise anything
+        raise ConfigError(f"{what} {name!r}: importing {where!r} {_failed(exc)}") from None
 
 
 def _import_file(path: Path, name: str, what: str) -> object:
@@ -151,8 +206,21 @@ def _exec(path: Path, key: str, name: str, what: str, package: bool = False) -> 
     sys.modules[key] = module
     try:
         spec.loader.exec_module(module)
-    except Exception as exc:  # noqa: BLE001 - a user's plug-in may raise anything
+    except Interrupted:
         del sys.modules[key]
-        raise ConfigError(f"{what} {name!r}: importing {str(path)!r} failed: "
-                          f"{type(exc).__name__}: {exc}") from None
+        raise
+    except BaseException as exc:  # noqa: BLE001 - a user's plug-in may raise anything, even
+        del sys.modules[key]      # SystemExit: importing it is then no success either
+        raise ConfigError(f"{what} {name!r}: importing {str(path)!r} {_failed(exc)}") from None
     return module
+
+
+def _failed(exc: BaseException) -> str:
+    """How importing a plug-in failed, for its one line (with the plug-in's file:line)."""
+    if isinstance(exc, SystemExit):
+        text = f"called sys.exit({exc.code!r})"
+    else:
+        text = f"failed: {type(exc).__name__}: {' '.join(str(exc).split())}"
+    tb = [f for f in traceback.extract_tb(exc.__traceback__)  # the plug-in's own lines
+          if not f.filename.startswith("<") and not Path(f.filename).is_relative_to(_OURS)]
+    return text + (f" ({Path(tb[-1].filename).name}:{tb[-1].lineno})" if tb else "")

@@ -21,7 +21,7 @@ Per repeat, interleaved because the machine's speed drifts:
 Printed: wall times and simulated seconds per wall second of each, the episode's overhead over
 its own raw physics (episode / raw) and its speed-up over the old raw physics (old raw / episode).
 
-Usage: python scripts/bench_mujoco.py [--ticks N] [--repeats R] [--seed S]
+Usage: python scripts/bench_mujoco.py [--ticks N] [--repeats R] [--seed S] [--record]
 """
 
 from __future__ import annotations
@@ -38,11 +38,16 @@ from typing import Any
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: headless
 
 import mujoco
+import recorded
 
 from embodied_pet import config, runner
 from embodied_pet.bodies.mujoco.body import MujocoBody
 
 OLD_MODEL = Path(__file__).resolve().parent / "fixtures" / "scene_v1.xml"
+WHAT = ("2000-tick MuJoCo episode (no video, no recording): simulated seconds per wall second vs. "
+        "raw `mj_step` on the pre-#7 model (`scripts/fixtures/scene_v1.xml`, target ≥ 2×), and vs. "
+        "the same raw `mj_step` calls on its own model (was ≤ 1.15), with the split physics / "
+        "sensing / steps / recording")
 
 
 def _pet(ep: runner.Episode) -> MujocoBody:
@@ -128,11 +133,29 @@ def split(ticks: int, seed: int) -> dict[str, float]:
             "total": total}
 
 
+def measured(results: dict[str, Any]) -> str:
+    """The README's cell: the speed-up over the old raw physics, the overhead over its own, the
+    split."""
+    seconds, best = results["simulated_s"], results["best"]
+    episode, old_raw = seconds / best["episode"], seconds / best["old raw"]
+    overhead, cheaper = results["overhead_best"], best["old raw"] / best["raw"]
+    than_old = (f"above the old 1.15: the physics got {cheaper:.1f}× cheaper, the controller's "
+                "Python loop did not" if overhead > 1.15 else
+                f"within the old 1.15; the physics got {cheaper:.1f}× cheaper")
+    total = sum(results["split"].values())
+    parts = ", ".join(f"{k} {100 * results['split'][k] / total:.0f}%"
+                      for k in ("physics", "sensing", "steps"))
+    return (f"{results['speedup_best']:.1f}× the old raw physics ({episode:,.0f} vs {old_raw:,.0f} "
+            f"simulated s per wall s); {overhead:.2f} over its own physics ({than_old}); "
+            f"{parts}")
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--ticks", type=int, default=2000)
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--seed", type=int, default=0)
+    recorded.add_flag(p)
     args = p.parse_args()
     m, start, calls = record_controls(args.ticks, args.seed)
     old, old_start, scale = old_model(start, m)
@@ -162,6 +185,18 @@ def main() -> None:
         f"{k} {v:.3f} s ({100 * v / total:.1f}%)" for k, v in parts.items()))
     per_tick = {k: 1e6 * v / args.ticks for k, v in parts.items()}
     print("per tick: " + ", ".join(f"{k} {v:.0f} us" for k, v in per_tick.items()))
+    if args.record:
+        recorded.record("bench_mujoco", {
+            "ticks": args.ticks, "repeats": args.repeats, "seed": args.seed,
+            "mujoco": mujoco.__version__, "simulated_s": seconds, "steps": steps,
+            "old_steps": steps * scale,
+            "times": {"episode": episode, "raw": raw, "old raw": old_raw},
+            "best": {"episode": min(episode), "raw": min(raw), "old raw": min(old_raw)},
+            "overhead_best": min(episode) / min(raw),
+            "overhead_median": statistics.median(overhead),
+            "speedup_best": min(old_raw) / min(episode),
+            "speedup_median": statistics.median(speedup),
+            "split": parts, "split_total": total})
 
 
 if __name__ == "__main__":

@@ -13,6 +13,7 @@ run with interleaved repeats (the machine's speed drifts):
 
 Usage: python scripts/bench_render.py [--backend egl|osmesa] [--frames N] [--repeats R]
        [--size 640x480] [--camera overview] [--quality fast] [--encoders ultrafast:1,veryfast]
+       [--record]
 """
 
 from __future__ import annotations
@@ -28,8 +29,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import recorded
 
 from embodied_pet import gl
+
+WHAT = ("video pipeline (render, overlay, encode) fps vs. raw `mujoco.Renderer` at the same size, "
+        "camera, quality (aim ≥ 0.95); raw fps per quality; the showcase's wall time")
 
 
 def record_states(frames: int, seed: int) -> tuple[Any, list[Any], list[Any]]:
@@ -75,8 +80,9 @@ def replay(ep: Any, states: list[Any], each: Any) -> float:
 
 def pipeline_vs_raw(ep: Any, states: list[Any], huds: list[Any], size: tuple[int, int],
                     camera: str, quality: str, encoders: list[tuple[str, int | None]],
-                    repeats: int) -> None:
-    """Raw renders against the pipeline with each (x264 preset, threads), interleaved."""
+                    repeats: int) -> dict[str, Any]:
+    """Raw renders against the pipeline with each (x264 preset, threads), interleaved; prints
+    and returns the rates (fps per repeat), ratios and CPU ms per frame."""
     from embodied_pet.bodies.rendering import MujocoFrames
     from embodied_pet.record.hud import draw_hud
     from embodied_pet.record.video import VideoWriter
@@ -122,6 +128,9 @@ def pipeline_vs_raw(ep: Any, states: list[Any], huds: list[Any], size: tuple[int
           "(median; per repeat in brackets)")
     print(f"  raw Renderer.render()            : {statistics.median(raw):6.1f} fps "
           f"[{' '.join(f'{v:.0f}' for v in raw)}]  CPU {statistics.median(raw_cpu):.1f} ms/frame")
+    out: dict[str, Any] = {"size": [w, h], "camera": camera, "quality": quality,
+                           "frames": len(states), "repeats": repeats, "raw_fps": raw,
+                           "raw_cpu_ms": statistics.median(raw_cpu), "pipeline": {}}
     for (preset, threads), rates in pipe.items():
         ratios = [p / q for p, q in zip(rates, raw)]
         ratio = statistics.median(ratios)
@@ -133,10 +142,17 @@ def pipeline_vs_raw(ep: Any, states: list[Any], huds: list[Any], size: tuple[int
         cpu = statistics.median(pipe_cpu[(preset, threads)])
         print(f"    CPU (python + llvmpipe + ffmpeg): {cpu:.1f} ms/frame; CPU-bound ratio "
               f"{statistics.median(raw_cpu) / cpu:.2f} (what a saturated machine would give)")
+        out["pipeline"][f"{preset}:{threads or 'auto'}"] = {
+            "fps": rates, "ratios": ratios, "ratio": ratio, "cpu_ms": cpu,
+            "cpu_bound_ratio": statistics.median(raw_cpu) / cpu}
     print(f"  HUD                              : {statistics.median(hud_ms):6.2f} ms/frame")
+    out["hud_ms"] = statistics.median(hud_ms)
+    return out
 
 
-def presets(ep: Any, states: list[Any], repeats: int) -> None:
+def presets(ep: Any, states: list[Any], repeats: int) -> dict[str, dict[str, float]]:
+    """Raw fps of every quality preset at two sizes; prints and returns the medians, by quality
+    and size (``"640x480"``)."""
     from embodied_pet.bodies.rendering import QUALITIES, MujocoFrames
 
     sizes = ((640, 480), (320, 240))
@@ -152,9 +168,12 @@ def presets(ep: Any, states: list[Any], repeats: int) -> None:
         print(f"  {q:10s} " + " ".join(f"{statistics.median(results[(q, s)]):9.1f}" for s in sizes))
     for src in sources.values():
         src.close()
+    return {q: {f"{s[0]}x{s[1]}": statistics.median(results[(q, s)]) for s in sizes}
+            for q in QUALITIES}
 
 
-def episode_rates(ticks: int, size: tuple[int, int], repeats: int) -> None:
+def episode_rates(ticks: int, size: tuple[int, int], repeats: int) -> dict[str, Any]:
+    """A real episode's ticks/s without and with a VideoRecorder; prints and returns them."""
     from embodied_pet import config, runner
     from embodied_pet.record.video_recorder import VideoRecorder
     from embodied_pet.runner.folder import RunFolder
@@ -182,6 +201,9 @@ def episode_rates(ticks: int, size: tuple[int, int], repeats: int) -> None:
     print(f"real episode, {ticks} ticks: {statistics.median(off):.1f} ticks/s without video, "
           f"{statistics.median(on):.1f} with VideoRecorder {size[0]}x{size[1]} fast "
           f"(ratio {statistics.median(on) / statistics.median(off):.2f})")
+    return {"ticks": ticks, "repeats": repeats, "without_video": statistics.median(off),
+            "with_video": statistics.median(on),
+            "ratio": statistics.median(on) / statistics.median(off)}
 
 
 def showcase_seconds() -> float:
@@ -194,6 +216,34 @@ def showcase_seconds() -> float:
         subprocess.run([sys.executable, "-m", "embodied_pet.cli", "run", "--quiet", "--out",
                         str(Path(tmp) / "run")], check=True, stdout=subprocess.DEVNULL)
         return time.perf_counter() - start
+
+
+def pipeline_ratio(results: dict[str, Any]) -> float:
+    """The pipeline's fps over the raw renderer's, median over the repeats, with the first
+    encoder measured (the VideoRecorder's by default)."""
+    return float(next(iter(results["pipeline"]["pipeline"].values()))["ratio"])
+
+
+def balanced_slowdown(results: dict[str, Any]) -> float:
+    """How many times slower ``balanced`` renders than ``fast`` (raw, 640x480)."""
+    rates = results["presets"]
+    return float(rates["fast"]["640x480"] / rates["balanced"]["640x480"])
+
+
+def measured(results: dict[str, Any]) -> str:
+    """The README's cell: the pipeline/raw ratio, the raw fps per quality, the showcase."""
+    pipe = results["pipeline"]
+    first = next(iter(pipe["pipeline"].values()))
+    w, h = pipe["size"]
+    cell = (f"median {first['ratio']:.2f}, per repeat {min(first['ratios']):.2f}–"
+            f"{max(first['ratios']):.2f} (SCHED_IDLE encoder, overlay in the encoder thread; "
+            f"{pipe['quality']} {w}x{h}, {statistics.median(pipe['raw_fps']):.0f} fps raw)")
+    if results.get("presets"):
+        cell += "; raw 640x480: " + ", ".join(
+            f"{q} {r['640x480']:.0f} fps" for q, r in results["presets"].items())
+    if results.get("showcase_s") is not None:
+        cell += f"; showcase {results['showcase_s']:.0f} s"
+    return cell
 
 
 def main() -> None:
@@ -210,26 +260,38 @@ def main() -> None:
     p.add_argument("--no-presets", action="store_true", help="skip the per-quality table")
     p.add_argument("--no-episode", action="store_true", help="skip the real-episode rates")
     p.add_argument("--no-showcase", action="store_true", help="skip timing the showcase run")
+    recorded.add_flag(p)
     args = p.parse_args()
     size = tuple(int(v) for v in args.size.lower().split("x"))
     start = time.perf_counter()
     info = gl.select(args.backend)
+    load_start = os.getloadavg()[0]
     print(f"GL backend {info.backend}: {info.renderer} ({info.vendor}); probe "
-          f"{time.perf_counter() - start:.2f} s; load average {os.getloadavg()[0]:.1f} on "
+          f"{time.perf_counter() - start:.2f} s; load average {load_start:.1f} on "
           f"{os.cpu_count()} CPUs (other processes skew fps; the CPU-bound ratio less so)")
     ep, states, huds = record_states(args.frames, seed=0)
     encoders = [(e.split(":")[0], int(e.split(":")[1]) if ":" in e else None)
                 for e in args.encoders.split(",")]
-    pipeline_vs_raw(ep, states, huds, size, args.camera, args.quality,  # type: ignore[arg-type]
-                    encoders, args.repeats)
+    results: dict[str, Any] = {
+        "backend": info.backend, "renderer": info.renderer, "frames": args.frames,
+        "repeats": args.repeats, "encoders": args.encoders, "load_at_start": load_start,
+        "pipeline": pipeline_vs_raw(ep, states, huds, size, args.camera,  # type: ignore[arg-type]
+                                    args.quality, encoders, args.repeats),
+        "presets": None, "episode": None, "showcase_s": None}
     if not args.no_presets:
-        presets(ep, states[: max(20, args.frames // 3)], max(1, args.repeats // 2))
+        results["presets"] = presets(ep, states[: max(20, args.frames // 3)],
+                                     max(1, args.repeats // 2))
     if not args.no_episode:
-        episode_rates(args.frames, size, max(1, args.repeats // 2))  # type: ignore[arg-type]
+        results["episode"] = episode_rates(args.frames, size,  # type: ignore[arg-type]
+                                           max(1, args.repeats // 2))
     if not args.no_showcase:
-        print(f"showcase (embodied-pet run, defaults): {showcase_seconds():.1f} s wall "
+        results["showcase_s"] = showcase_seconds()
+        print(f"showcase (embodied-pet run, defaults): {results['showcase_s']:.1f} s wall "
               "(aim: within 60 s on 2 cores)")
-    print(f"load average at the end {os.getloadavg()[0]:.1f}")
+    results["load_at_end"] = os.getloadavg()[0]
+    print(f"load average at the end {results['load_at_end']:.1f}")
+    if args.record:
+        recorded.record("bench_render", results)
 
 
 if __name__ == "__main__":

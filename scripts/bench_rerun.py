@@ -12,7 +12,7 @@ not timed) without and with a :class:`RerunRecorder` (images off) and prints, pe
 On the grid an unrecorded tick is ~100x cheaper than on MuJoCo, so there the per-tick cost is the
 measure, not the ratio.
 
-Usage: python scripts/bench_rerun.py [--ticks 2000] [--repeats 3] [--bodies mujoco grid]
+Usage: python scripts/bench_rerun.py [--ticks 2000] [--repeats 3] [--bodies mujoco grid] [--record]
 """
 
 from __future__ import annotations
@@ -24,10 +24,14 @@ import time
 from pathlib import Path
 from typing import Any
 
+import recorded
+
 from embodied_pet import config, runner
 from embodied_pet.bodies import registry
 from embodied_pet.record.rerun_log import RerunRecorder
 from embodied_pet.runner.folder import RunFolder
+
+WHAT = "a 2000-tick episode with the rerun recorder vs. unrecorded (target ≤ 1.15)"
 
 
 def episode(cfg: dict[str, Any], record: bool, out: Path) -> dict[str, float]:
@@ -87,11 +91,24 @@ def bench(body: str, ticks: int, repeats: int, tmp: Path) -> dict[str, float]:
             "rrd_kib": size / 1024, "kib_per_1000": size / 1024 / ticks * 1000}
 
 
+def measured(results: dict[str, Any]) -> str:
+    """The README's cell: the wall-time ratio on MuJoCo, the recorder's time per tick."""
+    parts = []
+    for body, r in results["bodies"].items():
+        if body == "mujoco":
+            parts.append(f"MuJoCo {r['wall_ratio']:.2f} ({r['tick_us']:.0f} µs per tick; CPU "
+                         f"time {r['cpu_ratio']:.2f})")
+        else:
+            parts.append(f"{body} {r['tick_us']:.0f} µs per tick")
+    return "; ".join(parts)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--ticks", type=int, default=2000)
     ap.add_argument("--repeats", type=int, default=3, help="pairs on mujoco; grid runs 3x as many")
     ap.add_argument("--bodies", nargs="+", default=["mujoco", "grid"], choices=registry.names())
+    recorded.add_flag(ap)
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         results = {b: bench(b, args.ticks, args.repeats * (3 if b == "grid" else 1), Path(tmp))
@@ -106,6 +123,9 @@ def main() -> None:
               f"{r['start_ms']:8.1f} {r['tick_us']:8.1f} | {r['rrd_kib']:7.0f} "
               f"{r['kib_per_1000']:14.0f}")
     print("target: ratio <= 1.15 on mujoco; us/tick: time inside the recorder after its start")
+    if args.record:
+        recorded.record("bench_rerun", {"ticks": args.ticks, "repeats": args.repeats,
+                                        "bodies": results})
 
 
 if __name__ == "__main__":

@@ -5,19 +5,23 @@ the energy per metre and the state of charge per grid cell (0.25 m) of the pet's
 default episodes, over all ticks and over the ticks of movement only, and (3) the
 ``soc_per_joule`` that makes one cell cost 0.01, from each figure. The
 battery model and its constants are documented in ``embodied_pet/bodies/mujoco/battery.py``.
-Usage: python scripts/calibrate_battery.py [--ticks N] [--seeds 0 1 2]
+Usage: python scripts/calibrate_battery.py [--ticks N] [--seeds 0 1 2] [--record]
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+from typing import Any
+
+import recorded
 
 from embodied_pet import config, runner
 from embodied_pet.bodies.mujoco.body import MujocoBody
 from embodied_pet.bodies.mujoco.settings import MujocoSettings
 
 CELL = 0.25  # m, one grid cell: the paper's movement step
+WHAT = "the battery's cost per grid-cell length: straight, and as moved in episodes"
 
 
 def straight_joules_per_metre(ticks: int = 12, warmup: int = 2) -> tuple[float, float]:
@@ -59,10 +63,19 @@ def episode_joules_per_metre(ticks: int, seed: int) -> dict[str, tuple[float, fl
     return {k: (j, m) for k, (j, m) in out.items()}
 
 
+def measured(results: dict[str, Any]) -> str:
+    """The README's cell: the state of charge per cell, straight and over the episodes."""
+    eps = results["episodes"]
+    return (f"{results['straight']['soc_per_cell']:.3g} straight, "
+            f"{eps['all']['soc_per_cell']:.3g} over all ticks of default episodes "
+            f"({eps['moving']['soc_per_cell']:.3g} on the ticks of plain movement)")
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--ticks", type=int, default=2000)
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    recorded.add_flag(p)
     args = p.parse_args()
     battery = MujocoSettings().battery
     k = battery.soc_per_joule
@@ -70,6 +83,11 @@ def main() -> None:
     print(f"battery: soc_per_joule {k:g}, drive_loss_per_metre {battery.drive_loss_per_metre:g} J/m")
     print(f"straight at cruise ({speed:.3f} m per tick): {jpm:.3f} J/m, "
           f"soc per cell {k * jpm * CELL:.4f}, soc_per_joule for 0.01/cell {0.01 / (jpm * CELL):.5f}")
+    results: dict[str, Any] = {
+        "ticks": args.ticks, "seeds": args.seeds, "soc_per_joule": k,
+        "straight": {"joules_per_metre": jpm, "metres_per_tick": speed,
+                     "soc_per_cell": k * jpm * CELL, "soc_per_joule_for_001": 0.01 / (jpm * CELL)},
+        "episodes": {}}
     totals = {"all": [0.0, 0.0], "moving": [0.0, 0.0]}
     for seed in args.seeds:
         parts = episode_joules_per_metre(args.ticks, seed)
@@ -85,6 +103,13 @@ def main() -> None:
         print(f"default episodes, {key} ticks: {ejpm:.3f} J/m, soc per cell {k * ejpm * CELL:.4f},"
               f" soc_per_joule for 0.01/cell {0.01 / (ejpm * CELL):.5f}; "
               f"/ straight {ejpm / jpm:.2f}")
+        results["episodes"][key] = {"joules": joules, "metres": metres, "joules_per_metre": ejpm,
+                                    "soc_per_cell": k * ejpm * CELL,
+                                    "soc_per_joule_for_001": 0.01 / (ejpm * CELL),
+                                    "over_straight": ejpm / jpm}
+    if args.record:
+        recorded.record("calibrate_battery", results)
+
 
 if __name__ == "__main__":
     main()

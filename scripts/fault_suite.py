@@ -60,7 +60,7 @@ def main() -> None:
         for seed in parse_seeds(args.seeds):
             with tempfile.TemporaryDirectory() as tmp:
                 out = Path(tmp) / "run"
-                cmd = [sys.executable, "-m", "embodied_pet.cli", "run", "--fault",
+                cmd = [sys.executable, "-m", "embodied_pet", "run", "--fault",
                        f"{fault}@{args.at}", "--ticks", str(args.ticks), "--seed", str(seed),
                        "--out", str(out), "--quiet"] + (["--no-video", "--no-rerun"]
                                                         if args.no_video else [])

@@ -17,7 +17,7 @@ OK = Result(1)
 
 def cli(*args: str, env: dict[str, str] | None = None, **kw: Any) -> subprocess.CompletedProcess:
     """``embodied-pet ARGS`` in a subprocess (``env`` added to this one's), output captured."""
-    return subprocess.run([sys.executable, "-m", "embodied_pet.cli", *args], capture_output=True,
+    return subprocess.run([sys.executable, "-m", "embodied_pet", *args], capture_output=True,
                           text=True, check=False, env={**os.environ, **(env or {})}, **kw)
 
 

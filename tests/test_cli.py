@@ -58,7 +58,7 @@ def test_bad_input_exits_2_with_one_line_and_no_folder(tmp_path, args, field):
 def test_an_unknown_gl_backend_exits_2_listing_the_valid_ones_and_writes_nothing(tmp_path):
     out = tmp_path / "run"
     env = {**os.environ, "MUJOCO_GL": "bogus"}
-    res = subprocess.run([sys.executable, "-m", "embodied_pet.cli", "run", "--ticks", "5",
+    res = subprocess.run([sys.executable, "-m", "embodied_pet", "run", "--ticks", "5",
                           "--out", str(out)], capture_output=True, text=True, env=env, cwd=tmp_path,
                          check=False)
     assert res.returncode == 2

@@ -16,7 +16,7 @@ import pytest
 
 from embodied_pet import cli as cli_mod
 from embodied_pet import config, runner
-from embodied_pet.errors import EXIT_BAD_INPUT, EXIT_UNEXPECTED
+from embodied_pet.errors import EXIT_BAD_INPUT, EXIT_UNEXPECTED, EXIT_USER_CODE
 from embodied_pet.runner import runs
 
 from helpers import cli, one_line
@@ -182,20 +182,24 @@ def test_models_that_cannot_be_used_exit_2_naming_the_folder(tmp_path, case, edi
 
 # -- exit 1: a bug; --debug -------------------------------------------------------------------
 
-def test_an_unexpected_error_exits_1_with_a_short_traceback_and_a_request_to_report():
-    res = cli(*GRID, "--library", str(LIBS / "raises_later.py"), "--ticks", "100", "--out",
-              "/tmp/never-written-embodied-pet")
-    assert res.returncode == EXIT_UNEXPECTED
-    assert "this is a bug in embodied-pet; please report it" in res.stderr
-    assert "RuntimeError: brittle step broke" in res.stderr
-    assert len(res.stderr.splitlines()) <= 10
-    assert not Path("/tmp/never-written-embodied-pet").exists()
+def test_an_unexpected_error_exits_1_with_a_short_traceback_and_a_request_to_report(
+        tmp_path, monkeypatch, capsys):
+    def broken(*_args, **_kw):
+        return {}["a bug of ours"]
+
+    monkeypatch.setattr(runner, "run", broken)
+    code = cli_mod.main([*GRID, "--ticks", "5", "--out", str(tmp_path / "run")])
+    err = capsys.readouterr().err
+    assert code == EXIT_UNEXPECTED
+    assert "this is a bug in embodied-pet; please report it" in err and "KeyError" in err
+    assert len(err.splitlines()) <= 12 and list(tmp_path.iterdir()) == []
 
 
-def test_debug_shows_the_full_traceback(tmp_path):
+def test_debug_shows_the_full_traceback_and_changes_no_exit_code(tmp_path):
     res = cli(*GRID, "--debug", "--ticks", "0", "--out", str(tmp_path / "run"))
-    assert res.returncode == 1 and "Traceback (most recent call last)" in res.stderr
+    assert res.returncode == EXIT_BAD_INPUT and "Traceback (most recent call last)" in res.stderr
     assert "ConfigError" in res.stderr
+    assert res.stderr.strip().splitlines()[-1].startswith("embodied-pet: error: ticks must be")
 
 
 # -- --keep-failed ------------------------------------------------------------------------------
@@ -204,7 +208,7 @@ def test_keep_failed_keeps_the_partial_run_with_its_trace_and_a_failure_report(t
     out = tmp_path / "run"
     res = cli(*GRID, "--library", str(LIBS / "raises_later.py"), "--ticks", "100",
               "--keep-failed", "--out", str(out))
-    assert res.returncode == EXIT_UNEXPECTED
+    assert res.returncode == EXIT_USER_CODE
     kept = tmp_path / "run.failed"
     assert not out.exists() and kept.is_dir() and f"kept the partial run in {kept}" in res.stderr
     failure = json.loads((kept / "failure.json").read_text())
@@ -220,7 +224,7 @@ def test_keep_failed_keeps_the_partial_run_with_its_trace_and_a_failure_report(t
 def test_without_keep_failed_a_failed_run_leaves_nothing(tmp_path):
     res = cli(*GRID, "--library", str(LIBS / "raises_later.py"), "--ticks", "100",
               "--out", str(tmp_path / "run"))
-    assert res.returncode == EXIT_UNEXPECTED and list(tmp_path.iterdir()) == []
+    assert res.returncode == EXIT_USER_CODE and list(tmp_path.iterdir()) == []
 
 
 # -- signals, locks, debris ---------------------------------------------------------------------
@@ -228,7 +232,7 @@ def test_without_keep_failed_a_failed_run_leaves_nothing(tmp_path):
 def _start_mujoco_run(out: Path) -> subprocess.Popen:
     """A MuJoCo run with video (ffmpeg) and rerun, in its own session; returns once it writes
     its video into its temporary folder."""
-    proc = subprocess.Popen([sys.executable, "-m", "embodied_pet.cli", "run", "--ticks", "4000",
+    proc = subprocess.Popen([sys.executable, "-m", "embodied_pet", "run", "--ticks", "4000",
                              "--out", str(out), "--quiet"], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, start_new_session=True)
     deadline = time.monotonic() + 60
@@ -278,7 +282,7 @@ def test_a_second_run_into_a_folder_a_live_run_holds_is_refused(tmp_path):
 
 @pytest.mark.slow
 def test_default_run_folder_names_never_collide(tmp_path):
-    procs = [subprocess.Popen([sys.executable, "-m", "embodied_pet.cli", *GRID, "--ticks", "5"],
+    procs = [subprocess.Popen([sys.executable, "-m", "embodied_pet", *GRID, "--ticks", "5"],
                               cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
              for _ in range(6)]
     for p in procs:
@@ -467,7 +471,7 @@ def test_a_tick_longer_than_the_bound_exits_2(tmp_path):
     cfg = tmp_path / "c.json"
     cfg.write_text('{"mujoco": {"tick_seconds": 1000000.0}}')
     res = cli(*MUJOCO, "--config", str(cfg), "--out", str(tmp_path / "run"))
-    assert res.returncode == EXIT_BAD_INPUT and "tick_seconds must be at most 10 s" in one_line(res)
+    assert res.returncode == EXIT_BAD_INPUT and "mujoco.tick_seconds must be a number in (0, 10]" in one_line(res)
 
 
 def test_an_empty_battery_stops_the_motors_not_the_run():
@@ -488,3 +492,62 @@ def test_a_bad_faults_field_in_a_config_names_the_field(faults):
     with pytest.raises(ConfigError, match="mujoco.faults"):
         config.validate({**config.defaults(),
                          "mujoco": {**config.defaults()["mujoco"], "faults": faults}})
+
+
+# -- bounded shutdown --------------------------------------------------------------------------
+
+def _ffmpeg_of(session_processes, sid: int) -> int:
+    for pid in session_processes(sid, zombies=False):
+        if b"ffmpeg" in Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")[0]:
+            return pid
+    raise AssertionError("the run has no ffmpeg")
+
+
+@pytest.mark.slow
+def test_a_stopped_ffmpeg_does_not_keep_a_terminated_run_alive(tmp_path, session_processes):
+    proc = _start_mujoco_run(tmp_path / "run")
+    ffmpeg = _ffmpeg_of(session_processes, proc.pid)
+    os.kill(ffmpeg, signal.SIGSTOP)  # the encoder's pipe fills; the renderer blocks on it
+    time.sleep(1.5)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 143 and "interrupted (SIGTERM)" in err, err
+    assert session_processes(proc.pid) == []  # the stopped ffmpeg was killed and reaped
+    assert list(tmp_path.iterdir()) == []
+
+
+def _catches_sigterm(pid: int) -> bool:
+    """Whether the process has a handler for SIGTERM (Python sets none of its own)."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("SigCgt:"):
+            return bool(int(line.split()[1], 16) >> (signal.SIGTERM - 1) & 1)
+    return False
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP])
+def test_a_signal_during_start_up_is_one_line(tmp_path, sig):
+    """The moment the console script's handler is in, the imports are still to come (a
+    second of them): a signal then is one line too (before it, Python is still starting)."""
+    proc = subprocess.Popen([sys.executable, "-m", "embodied_pet", *GRID, "--ticks", "50",
+                             "--out", str(tmp_path / "run")], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 30
+    while not _catches_sigterm(proc.pid):
+        assert time.monotonic() < deadline and proc.poll() is None
+        time.sleep(0.002)
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 128 + sig, err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
+    assert f"interrupted ({signal.Signals(sig).name})" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.slow
+def test_signals_at_random_moments_of_a_run_with_video_end_in_their_code():
+    done = subprocess.run([sys.executable, "scripts/signal_suite.py", "--moments", "5",
+                           "--ticks", "20", "--seed", "7"], cwd=Path(__file__).parents[1],
+                          capture_output=True, text=True, check=False, timeout=600)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "5 of 5 moments clean" in done.stdout

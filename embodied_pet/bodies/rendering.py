@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from embodied_pet import gl
+from embodied_pet import gl, interrupts
 from embodied_pet.bodies.contract import Recent
 from embodied_pet.errors import check_one_of
 
@@ -86,7 +86,8 @@ class MujocoFrames:
         samples = model.vis.quality.offsamples
         model.vis.quality.offsamples = q.msaa  # read once, when the MjrContext is made
         try:
-            self.renderer = mujoco.Renderer(model, height=h, width=w)
+            with interrupts.critical():  # a signal never leaves half a GL context
+                self.renderer = mujoco.Renderer(model, height=h, width=w)
         except Exception as err:
             raise gl.GLBackendError(
                 f"mujoco.Renderer({w}x{h}) failed with MUJOCO_GL={backend}: {err}; fix: "
@@ -99,6 +100,7 @@ class MujocoFrames:
         flags[rnd.mjRND_SKYBOX] = q.skybox
         self._camera_id = cameras.index(camera)
         self.history = 0
+        self._closed = False
 
     def render(self, recent: Recent = (), part: float = 1.0) -> np.ndarray:
         """The camera's view of the physics as it is, a new (H, W, 3) uint8 array (``recent``
@@ -107,5 +109,9 @@ class MujocoFrames:
         return self.renderer.render()
 
     def close(self) -> None:
-        """Frees the GL context (idempotent)."""
-        self.renderer.close()
+        """Frees the GL context (idempotent; a stop signal waits until it is freed, which a
+        signal between freeing it and forgetting it would otherwise do twice)."""
+        with interrupts.critical():
+            if not self._closed:
+                self._closed = True
+                self.renderer.close()

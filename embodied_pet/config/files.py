@@ -46,6 +46,9 @@ def read(path: str | Path) -> dict[str, Any]:
         raise ConfigError(f"config file {str(p)!r} cannot be read: {exc.strerror}") from None
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
         raise ConfigError(f"config file {str(p)!r} is not valid JSON: {exc}") from None
+    except ValueError as exc:  # an integer of more digits than Python converts
+        raise ConfigError(f"config file {str(p)!r} holds a number no field can take "
+                          f"({str(exc).split(':')[0]})") from None
     except RecursionError:
         raise ConfigError(f"config file {str(p)!r} is nested too deeply to be a configuration "
                           "(see the fields of embodied_pet.config.DEFAULTS)") from None
@@ -84,6 +87,10 @@ def resolve(config: Mapping[str, Any] | str | Path | None = None,
     Raises:
         ConfigError: an unknown library, body or field.
     """
+    for flag, given in (("--library", library_name), ("--body", body)):
+        if given is not None and not str(given).strip():
+            raise ConfigError(f"{flag} {given!r} names nothing; give 'module:attr' or "
+                              f"'path/to/file.py:attr', or leave {flag} out for the default")
     if isinstance(config, (str, Path)):
         config = read(config)
     data = dict(config or {})

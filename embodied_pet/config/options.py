@@ -86,8 +86,11 @@ def _apply(cfg: dict[str, Any], opts: Options, kinds: list[BodyKind]) -> None:
         cfg["arbiter"]["play_off"] = opts.play_off
     if opts.trace is not None:
         cfg["trace"] = opts.trace
-    if opts.faults:
-        cfg[kinds[0].name]["faults"] = _faults(kinds[0], opts.faults)
+    if opts.faults:  # added to the faults the config file gives
+        section = cfg[kinds[0].name]
+        given = [*section.get("faults", ()), *_faults(kinds[0], opts.faults)]
+        section["faults"] = [list(f) for f in dict.fromkeys(
+            tuple(f) if isinstance(f, (list, tuple)) else f for f in given)]
     rec = cfg["record"]
     if opts.no_video:
         rec["video"] = False

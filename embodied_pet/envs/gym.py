@@ -4,9 +4,10 @@ Observation and action spaces are those of :mod:`embodied_pet.envs.interface` (a
 nine primitives' outcomes and the needs, each a 1-d ``Box`` or a ``Discrete`` from 0;
 ``Discrete(9)`` movements): Gymnasium's and Stable-Baselines3's checkers pass, and SB3's
 ``MultiInputPolicy`` takes it as it is. ``reset(seed=S)`` starts the episode ``embodied-pet run
---seed S`` runs; ``reset()`` without a seed starts the configuration's seed (plus the copy's
-``index`` in a vector env) first, then seeds drawn from the env's generator. ``step()`` after the
-episode terminated or was truncated raises :class:`~embodied_pet.envs.task.EpisodeEnded`.
+--seed S`` runs (S in [0, :data:`~embodied_pet.config.MAX_SEED`], as ``run`` bounds it; another
+seed is a ValueError); ``reset()`` without a seed starts the configuration's seed (plus the
+copy's ``index`` in a vector env) first, then seeds drawn from the env's generator. ``step()``
+after the episode terminated or was truncated raises :class:`~embodied_pet.envs.task.EpisodeEnded`.
 
 **Vector envs.** ``gymnasium.make_vec("embodied_pet/Pet-v0", num_envs=N, ...)`` (no
 ``vectorization_mode``) goes through :func:`make_vector`, which gives copy ``i`` ``index=i``: an
@@ -35,8 +36,9 @@ import numpy as np
 from gymnasium import spaces
 
 from embodied_pet.bodies import registry
+from embodied_pet.config import MAX_SEED
 from embodied_pet.envs.interface import MOVEMENTS, Field
-from embodied_pet.envs.task import REWARDS, SEED_BOUND, EpisodeEnded, PetTask
+from embodied_pet.envs.task import REWARDS, SEED_BOUND, EpisodeEnded, PetTask, check_seed
 from embodied_pet.errors import ConfigError, check_one_of
 
 ENV_ID = "embodied_pet/Pet-v0"
@@ -93,12 +95,23 @@ class PetEnv(gymnasium.Env[dict[str, Any], np.int64]):
         if options:
             raise ConfigError(f"reset options {sorted(options)} are not supported; allowed: none")
         if seed is None and self._first:
-            seed = self.task.config["seed"] + self.index
+            seed = self._first_seed()
+        if seed is not None:  # before Gymnasium's generator takes any integer >= 0
+            seed = check_seed(seed)
         super().reset(seed=seed)
         self._first = False
         episode = seed if seed is not None else int(self.np_random.integers(SEED_BOUND))
         obs = self.task.reset(episode)
         return obs, {**self._info(), "seed": episode}
+
+    def _first_seed(self) -> int:
+        """An unseeded first reset's seed: the configuration's + the copy's index."""
+        first = int(self.task.config["seed"]) + self.index
+        if first > MAX_SEED:
+            raise ConfigError(f"seed {self.task.config['seed']} + index {self.index} makes the "
+                              f"first episode's seed {first}, above the largest seed, "
+                              f"{MAX_SEED:,}: give a lower seed or reset(seed=...)")
+        return first
 
     def step(self, action: Any) -> tuple[dict[str, Any], float, bool, bool, dict[str, Any]]:
         obs, reward, terminated, truncated = self.task.step(action)

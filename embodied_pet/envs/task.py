@@ -45,6 +45,7 @@ from embodied_pet import config as config_mod
 from embodied_pet.bodies.contract import QUALITIES, Body, FrameSource
 from embodied_pet.bodies.kind import BodyKind
 from embodied_pet.config import RunConfig
+from embodied_pet.config.checks import integer
 from embodied_pet.core.conditions import Tolerance
 from embodied_pet.core.needs import DerivedNeeds
 from embodied_pet.envs.frames import frame_source, select_gl
@@ -70,13 +71,25 @@ REWARDS = ("comfort", "drive_reduction")
 """The rewards (see the module docstring); the first is the default."""
 
 SEED_BOUND = 2**31 - 1
-"""Episode seeds drawn from an env's random generator lie in [0, SEED_BOUND)."""
+"""Episode seeds drawn from an env's random generator lie in [0, SEED_BOUND) (below
+:data:`~embodied_pet.config.MAX_SEED`, the bound of every seed)."""
 
 TRAIL = 40  # recent positions a grid frame draws
 
 
 class EpisodeEnded(RuntimeError):
     """``step()`` after the episode terminated or was truncated, without ``reset()``."""
+
+
+def check_seed(seed: Any) -> int:
+    """``seed`` as an int: an episode's seed is an integer in [0, MAX_SEED], as ``run --seed``'s.
+
+    Raises:
+        ConfigError: (a ValueError) another value, naming it and the bound.
+    """
+    value = int(seed) if isinstance(seed, np.integer) else seed
+    integer(value, "seed", 0, config_mod.MAX_SEED)
+    return int(value)
 
 
 def task_config(config: Mapping[str, Any] | str | Path | None = None, *, body: str | None = None,
@@ -189,15 +202,14 @@ class PetTask:
         """Start an episode with a fresh body built for ``seed``; returns its first observation.
 
         Raises:
-            ConfigError: ``seed`` is not an integer >= 0.
+            ConfigError: ``seed`` is not an integer in [0, MAX_SEED] (:func:`check_seed`).
         """
-        if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
-            raise ConfigError(f"seed must be an integer >= 0, got {seed!r}")
+        seed = check_seed(seed)
         self._close_episode()
         kind = self.kind
-        body = kind.make(self.run.settings, int(seed))
+        body = kind.make(self.run.settings, seed)
         self.library.check(body.primitives, body.need_names, kind.name)
-        self.body, self.seed, self.tick, self.ended = body, int(seed), 0, None
+        self.body, self.seed, self.tick, self.ended = body, seed, 0, None
         self.physics = body.physics
         self.derived = DerivedNeeds(self.library.derived_needs, self.tolerance)
         self._drive = drive([self.need(n) for n in self.library.needs])

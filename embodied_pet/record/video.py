@@ -16,11 +16,13 @@ file, so a broken mp4 never appears at ``path``.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import queue
 import signal
 import subprocess
 import threading
+import time
 import uuid
 from collections.abc import Callable
 from pathlib import Path
@@ -179,7 +181,11 @@ class VideoWriter:
         self._thread = threading.Thread(target=self._encode, args=(started,),
                                         name=f"video:{self.path.name}", daemon=True)
         self._thread.start()
-        started.wait()
+        try:
+            started.wait()
+        except BaseException:  # a signal while ffmpeg starts: it must not outlive us
+            self.abort()
+            raise
         if self._error is not None:
             self._thread.join()
             raise self._error
@@ -216,6 +222,9 @@ class VideoWriter:
                 gen.send(frame)
             except BaseException as err:  # noqa: BLE001 - re-raised in the caller
                 self._error, ffmpeg_failed = err, True
+        if self._aborting and self._ffmpeg is not None and self._ffmpeg.poll() is None:
+            with contextlib.suppress(OSError):
+                self._ffmpeg.kill()  # an abort while ffmpeg started: not yet killed
         try:
             if self._aborting or self._error is not None:
                 gen.throw(_Abort())
@@ -322,12 +331,24 @@ class VideoWriter:
         return self.path
 
     def abort(self) -> None:
-        """Stops ffmpeg without finishing the file and deletes the partial file (idempotent)."""
+        """Stops ffmpeg without finishing the file and deletes the partial file (idempotent).
+
+        Bounded whatever ffmpeg's state: ffmpeg is killed first (SIGKILL reaches even a stopped
+        process), which frees an encoder thread blocked writing to it, so the queue drains."""
         self._aborting = True
+        if self._ffmpeg is not None and self._ffmpeg.poll() is None:
+            with contextlib.suppress(OSError):
+                self._ffmpeg.kill()
         if not self._closed:
             self._closed = True
-            self._queue.put(_STOP)
-        self._thread.join()
+            deadline = time.monotonic() + REAP_SECONDS
+            while time.monotonic() < deadline:
+                try:
+                    self._queue.put(_STOP, timeout=0.1)
+                    break
+                except queue.Full:
+                    continue
+        self._thread.join(REAP_SECONDS)
         self._remove_tmp()
 
     def _remove_tmp(self) -> None:

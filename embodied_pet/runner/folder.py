@@ -25,7 +25,8 @@ import tempfile
 from pathlib import Path
 from typing import IO, Any, Self
 
-from embodied_pet.errors import ConfigError
+from embodied_pet import interrupts
+from embodied_pet.errors import ConfigError, Interrupted
 
 MARKER = ".embodied-pet-run"
 """A file in every run folder: only a folder that holds it (or an empty one) may be replaced."""
@@ -250,6 +251,19 @@ class RunFolder:
         self.failure = failure
 
     def __exit__(self, exc_type: object, exc: object, tb: object) -> None:
+        """Swap the complete folder in, or discard (or keep) a failed one; a stop signal waits
+        until that is done (on success it then says the run folder is complete)."""
+        try:
+            with interrupts.critical():
+                self._exit(exc_type, exc)
+        except Interrupted as stop:
+            notes = getattr(exc, "__notes__", []) if exc_type is not None else [
+                f"kept the complete run in {self.path}"]
+            for note in notes:
+                stop.add_note(note)
+            raise
+
+    def _exit(self, exc_type: object, exc: object) -> None:
         assert self.tmp is not None
         try:
             if exc_type is not None:

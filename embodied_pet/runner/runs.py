@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from embodied_pet import config as config_mod
+from embodied_pet import interrupts
 from embodied_pet.bodies.contract import Folder
 from embodied_pet.record.watch import Recorder
 from embodied_pet.runner.episode import Episode, build, failure, resolved_config, step
@@ -58,9 +59,10 @@ def run(cfg: dict[str, Any], out: str | Path, recorders: Sequence[Recorder] = ()
             trace_sink.close()
             write_artifacts(ep, folder)
         except BaseException as exc:
-            for rec in started:
-                rec.abort()
-            folder.fail(failure(ep, exc))
+            with interrupts.critical():  # a second signal does not cut the clean-up short
+                for rec in started:
+                    rec.abort()
+                folder.fail(failure(ep, exc))
             raise
     assert ep is not None
     ep.folder = folder.path

@@ -13,18 +13,22 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 import re
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from embodied_pet import config as config_mod
+from embodied_pet import plugins
 from embodied_pet.bodies import registry
 from embodied_pet.bodies.kind import DEFAULT_ROOM, BodyKind
-from embodied_pet.errors import ConfigError
+from embodied_pet.config.checks import integer
+from embodied_pet.core.library import LibraryError
+from embodied_pet.errors import ConfigError, Interrupted
 from embodied_pet.libraries import DEFAULT_LIBRARY
-from embodied_pet.validate.backends import BACKENDS, run_jobs
+from embodied_pet.validate.backends import check_backend, run_jobs
 from embodied_pet.validate.criteria import (
     DEFAULT_CRITERIA,
     Criterion,
@@ -33,32 +37,61 @@ from embodied_pet.validate.criteria import (
     step_columns,
     unknown_metrics,
 )
-from embodied_pet.validate.jobs import Job, make_jobs
+from embodied_pet.validate.jobs import MAX_EPISODES, Job, make_jobs
 from embodied_pet.validate.report import Report
 
-__all__ = ["Criterion", "Report", "parse_seeds", "validate"]
+if TYPE_CHECKING:
+    from embodied_pet.runner import Episode
+
+__all__ = ["MAX_EPISODES", "Criterion", "Report", "parse_seeds", "validate"]
 
 VIDEO_CHOICES = ("none", "worst")
 PARITY_CHOICES = ("report", "fail")
 
 
 def parse_seeds(text: str) -> list[int]:
-    """Seeds from ``"0-7"``, ``"0,3,5"`` or ``"2"`` (ranges inclusive, combinable).
+    """Seeds from ``"0-7"``, ``"0,3,5"`` or ``"2"`` (ranges inclusive, combinable), each in
+    [0, :data:`~embodied_pet.config.MAX_SEED`], at most :data:`MAX_EPISODES` of them (checked
+    before any range is expanded).
 
     Raises:
-        ConfigError: a malformed or empty range.
+        ConfigError: a malformed or empty range, a seed out of bounds, too many seeds.
     """
-    seeds: list[int] = []
+    spans: list[tuple[int, int]] = []
     for part in str(text).split(","):
         m = re.fullmatch(r"\s*(\d+)\s*(?:-\s*(\d+)\s*)?", part)
         if m is None:
             raise ConfigError(f"--seeds must look like 0-7 or 0,3,5 (seeds >= 0), got {text!r}")
-        lo, hi = int(m.group(1)), int(m.group(2) or m.group(1))
+        lo, hi = _seed(m.group(1)), _seed(m.group(2) or m.group(1))
         if hi < lo:
             raise ConfigError(f"--seeds range {part.strip()!r} is empty (its end is below its "
                               f"start); e.g. 0-7")
-        seeds.extend(range(lo, hi + 1))
-    return list(dict.fromkeys(seeds))
+        spans.append((lo, hi))
+    count = _count(spans)
+    if count > MAX_EPISODES:
+        raise ConfigError(f"--seeds {text!r} names {count:,} seeds; a sweep runs at most "
+                          f"{MAX_EPISODES:,} episodes: give fewer seeds")
+    return list(dict.fromkeys(s for lo, hi in spans for s in range(lo, hi + 1)))
+
+
+def _seed(digits: str) -> int:
+    """A seed of ``--seeds``, in [0, MAX_SEED] (a long digit string is refused unread)."""
+    value = int(digits) if len(digits.lstrip("0")) <= 10 else config_mod.MAX_SEED + 1
+    if value > config_mod.MAX_SEED:
+        shown = digits if len(digits) <= 20 else f"{digits[:12]}... ({len(digits)} digits)"
+        raise ConfigError(f"--seeds: seed {shown} is out of bounds: seeds must be in "
+                          f"[0, {config_mod.MAX_SEED:,}]")
+    return value
+
+
+def _count(spans: list[tuple[int, int]]) -> int:
+    """How many distinct integers the inclusive ranges ``spans`` cover."""
+    count, end = 0, -1
+    for lo, hi in sorted(spans):
+        if hi > end:
+            count += hi - max(lo, end + 1) + 1
+            end = hi
+    return count
 
 
 def _check_sweep(bodies: Sequence[str], rooms: Sequence[str], seeds: Sequence[int],
@@ -87,28 +120,51 @@ def _check_sweep(bodies: Sequence[str], rooms: Sequence[str], seeds: Sequence[in
         raise ConfigError("--rooms names no room; e.g. default")
     if not seeds:
         raise ConfigError("--seeds is empty; e.g. 0-7")
-    if isinstance(ticks, bool) or not isinstance(ticks, int) or ticks < 1:
-        raise ConfigError(f"--ticks must be an integer >= 1, got {ticks!r}")
+    if len(seeds) > MAX_EPISODES:
+        raise ConfigError(f"--seeds names more than {MAX_EPISODES:,} seeds; a sweep runs at most "
+                          f"{MAX_EPISODES:,} episodes: give fewer seeds")
+    for seed in seeds:
+        integer(seed, "--seeds: a seed", 0, config_mod.MAX_SEED)
+    integer(ticks, "--ticks", 1, config_mod.MAX_TICKS)  # as run refuses it
     return kinds
 
 
 def _probe(jobs: list[Job]) -> dict[str, dict[str, Any]]:
-    """Check each (body, room) builds with the library (exit 2 before any episode runs) and
-    return, per body, the metrics of one tick (which names the metrics criteria may use)."""
+    """Check each (body, room)'s configuration as its episodes run it (with the sweep's ticks: a
+    fault at tick 20 of 60 is fine) and that it builds with the library (exit 2 before any
+    episode runs); return, per body, the metrics of its first tick (which names the metrics
+    criteria may use)."""
     from embodied_pet import metrics, runner
 
     names: dict[str, dict[str, Any]] = {}
     for job in {(j.body, j.room): j for j in jobs}.values():
-        cfg = config_mod.validate({**job.config, "ticks": 1})
-        if job.body in names:
-            runner.build(cfg)
+        ep = _first_tick(job)
+        if ep is None or job.body in names:
             continue
-        ep = runner.simulate(cfg)
         rows = metrics.read_rows(ep.table.to_csv())
         names[job.body] = metrics.episode_metrics(
             rows, ep.trace.events, runner.resolved_config(ep)["room"],
             metrics.processes_of(ep.library))
     return names
+
+
+def _first_tick(job: Job) -> Episode | None:
+    """The job's episode, its configuration checked, built and run for one tick; None when a
+    plug-in's own code raises there (its episodes then fail as rows that name it)."""
+    from embodied_pet import runner
+
+    cfg = config_mod.validate(job.config)
+    try:
+        ep = runner.build(cfg)
+        runner.step(ep)
+        ep.agent.close()
+    except (ConfigError, LibraryError, Interrupted):
+        raise
+    except BaseException as exc:  # a plug-in may raise anything, even SystemExit
+        if plugins.blame(exc) is None:
+            raise
+        return None
+    return ep
 
 
 def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DEFAULT_BODIES,
@@ -142,15 +198,17 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DE
         progress: called with (episodes done, episodes in all) as each episode finishes.
 
     Raises:
-        ConfigError: bad input (unknown body, room, library; empty seeds; a bad criteria file);
-            nothing is written.
+        ConfigError: bad input (unknown body, room, library; empty seeds; a seed, tick count
+            or number of episodes out of bounds; a bad criteria file; a Ray cluster that does
+            not answer); nothing is written.
         LibraryError: a body lacks a primitive or a need the library uses.
     """
-    seeds = list(seeds)
+    seeds = list(itertools.islice(seeds, MAX_EPISODES + 1))  # range(10**12) is not expanded
     bodies, rooms = list(bodies), list(rooms)
     kinds = _check_sweep(bodies, rooms, seeds, ticks)
-    if backend not in BACKENDS:
-        raise ConfigError(f"--backend must be one of {list(BACKENDS)}, got {backend!r}")
+    seeds = list(dict.fromkeys(seeds))  # each episode once, as rooms are
+    bodies = list(dict.fromkeys(registry.canonical(b) for b in bodies))
+    check_backend(backend, ray_address)
     if videos not in VIDEO_CHOICES:
         raise ConfigError(f"--videos must be one of {list(VIDEO_CHOICES)}, got {videos!r}")
     if videos != "none" and out is None:

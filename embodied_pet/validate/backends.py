@@ -3,15 +3,22 @@
 Both return one result per job, ordered by job index, whatever the number of workers or the order
 in which episodes finish, so the sweep's files are identical for any worker count. A job that
 raises is a failed result (:func:`~embodied_pet.validate.jobs.run_job` catches it); a worker
-process that dies is found and its job becomes a failed result too; Ctrl-C stops every worker.
+process that dies is found and its job becomes a failed result too; Ctrl-C stops every worker,
+and a worker whose parent dies (``kill -9``) exits too. A Ray cluster that does not answer is a
+ConfigError within :data:`RAY_CONNECT_TIMEOUT_S`, not a hang.
 """
 
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import multiprocessing
 import os
+import signal
+import socket
 import sys
+import threading
+import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -23,6 +30,14 @@ from embodied_pet.validate.jobs import Job, run_job
 BACKENDS = ("process", "ray")
 Result = dict[str, Any]
 Progress = Callable[[Result], None]
+
+PARENT_POLL_S = 0.5
+"""How often a pool worker checks that its parent is alive (where the kernel cannot tell it)."""
+RAY_CONNECT_TIMEOUT_S = 5.0
+"""How long a Ray cluster's address may take to accept a connection."""
+RAY_PORTS = {"": 6379, "ray://": 10001}
+"""The default port of a Ray address: the GCS of ``host``, the client server of ``ray://host``."""
+_PR_SET_PDEATHSIG = 1  # linux/prctl.h
 
 
 def default_workers() -> int:
@@ -107,7 +122,8 @@ def _pool_round(jobs: list[Job], workers: int, results: dict[int, Result],
 def _pool(jobs: list[Job], workers: int, results: dict[int, Result],
           note: Progress) -> list[Job]:
     pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)),
-                               mp_context=multiprocessing.get_context("spawn"))
+                               mp_context=multiprocessing.get_context("spawn"),
+                               initializer=worker_init, initargs=(os.getpid(),))
     lost: list[Job] = []
     try:
         futures: dict[Future[Result], Job] = {pool.submit(run_job, job): job for job in jobs}
@@ -130,6 +146,43 @@ def _pool(jobs: list[Job], workers: int, results: dict[int, Result],
     return sorted(lost, key=lambda j: j.index)
 
 
+def worker_init(parent: int) -> None:
+    """A pool worker's start: Ctrl-C is the parent's to handle (it stops the pool), and the
+    worker dies with ``parent``, so a killed sweep leaves no worker (nor, once they are gone,
+    multiprocessing's resource tracker) behind."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    die_with_parent(parent)
+
+
+def die_with_parent(parent: int) -> None:
+    """Exit this process when ``parent`` does: Linux's parent-death signal, and a thread that
+    watches the parent for other systems (and for a parent gone before the signal was set)."""
+    _set_parent_death_signal()
+    if os.getppid() != parent:  # it died before the signal was set
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent,), name="watch-parent",
+                     daemon=True).start()
+
+
+def _set_parent_death_signal() -> bool:
+    """``prctl(PR_SET_PDEATHSIG, SIGKILL)``: the kernel kills this process when its parent dies
+    (Linux only; False elsewhere or when it fails)."""
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        return bool(libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) == 0)
+    except (OSError, AttributeError):  # no libc, or no prctl in it
+        return False
+
+
+def _watch_parent(parent: int) -> None:
+    """Exit the process once ``parent`` is gone (this process is then another's child)."""
+    while os.getppid() == parent:
+        time.sleep(PARENT_POLL_S)
+    os._exit(1)
+
+
 def _stop(pool: ProcessPoolExecutor) -> None:
     """Cancel what has not started and terminate the workers (Ctrl-C, or an error of ours)."""
     processes = list(getattr(pool, "_processes", {}).values())  # no public handle on them
@@ -145,16 +198,13 @@ def _run_ray(jobs: list[Job], workers: int, address: str | None,
              note: Progress) -> dict[int, Result]:
     """Ray tasks, at most ``2 * workers`` in flight; a task that raises or whose worker dies is
     a failed result."""
-    try:
-        import ray
-        from ray.exceptions import RayError
-    except ImportError:
-        raise ConfigError("--backend ray needs Ray: pip install -e '.[ray]' (or pip install "
-                          "'embodied-pet[ray]')") from None
+    ray = _import_ray()
+    from ray.exceptions import RayError
+
     started = not ray.is_initialized()
     if started:
         if address:
-            ray.init(address=address, log_to_driver=False)
+            _connect(ray, address)
         else:
             ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
     remote = ray.remote(max_retries=0, num_cpus=1)(run_job)
@@ -185,3 +235,111 @@ def _run_ray(jobs: list[Job], workers: int, address: str | None,
         if started:
             ray.shutdown()
     return results
+
+
+def check_backend(backend: str, ray_address: str | None = None) -> None:
+    """Check a backend before a sweep starts.
+
+    Raises:
+        ConfigError: an unknown backend; for ``ray``: Ray not installed, or a cluster address
+            that is malformed or does not answer (see :func:`check_ray_address`).
+    """
+    if backend not in BACKENDS:
+        raise ConfigError(f"--backend must be one of {list(BACKENDS)}, got {backend!r}")
+    if backend == "ray":
+        _import_ray()
+        if ray_address:
+            check_ray_address(ray_address)
+
+
+def _import_ray() -> Any:
+    try:
+        import ray
+    except ImportError:
+        raise ConfigError("--backend ray needs Ray: pip install -e '.[ray]' (or pip install "
+                          "'embodied-pet[ray]')") from None
+    return ray
+
+
+def _connect(ray: Any, address: str) -> None:
+    """``ray.init`` on the cluster at ``address`` once it answers (:func:`check_ray_address`);
+    a failure is a ConfigError naming it."""
+    check_ray_address(address)
+    try:
+        ray.init(address=address, log_to_driver=False)
+    except (ConnectionError, TimeoutError, RuntimeError, ValueError) as exc:
+        text = " ".join(str(exc).split())
+        raise ConfigError(f"--ray-address {address!r}: Ray cannot connect to it: "
+                          f"{type(exc).__name__}: {text}") from None
+
+
+def check_ray_address(address: str, timeout: float = RAY_CONNECT_TIMEOUT_S) -> None:
+    """Check that a Ray cluster's address accepts a connection within ``timeout`` seconds
+    (``ray.init`` would wait for it for minutes).
+
+    Args:
+        address: ``host:port`` (the GCS), ``ray://host:port`` (the client server) or ``auto``
+            (the cluster ``RAY_ADDRESS`` or the last ``ray start`` names).
+
+    Raises:
+        ConfigError: a malformed address, no cluster for ``auto``, or none answering.
+    """
+    endpoint = ray_endpoint(address)
+    if endpoint is None:
+        return
+    host, port = endpoint
+    try:
+        socket.create_connection((host, port), timeout=timeout).close()
+    except OSError as exc:
+        why = (f"no answer within {timeout:g} s" if isinstance(exc, TimeoutError)
+               else exc.strerror or str(exc))
+        raise ConfigError(f"--ray-address {address!r}: no Ray cluster answers at {host}:{port} "
+                          f"({why}); start one (ray start --head) or give a running cluster's "
+                          "host:port or ray://host:port") from None
+
+
+def ray_endpoint(address: str) -> tuple[str, int] | None:
+    """The (host, port) ``ray.init(address=...)`` connects to first; None for ``local`` (a new
+    cluster) or an ``auto`` that Ray resolves itself.
+
+    Raises:
+        ConfigError: a malformed address, or ``auto`` with no cluster to find.
+    """
+    if address == "local":
+        return None
+    if address == "auto":
+        found = _auto_address()
+        if found is None:
+            return None
+        address = found
+    scheme = "ray://" if address.startswith("ray://") else ""
+    rest = address[len(scheme):]
+    if rest.startswith("["):  # [IPv6]:port
+        host, _, tail = rest[1:].partition("]")
+        port = tail[1:] if tail.startswith(":") else (None if not tail else "")
+    elif rest.count(":") == 1:
+        host, _, port = rest.partition(":")
+    else:  # a bare host (or IPv6 address): the default port
+        host, port = rest, None
+    if not host or port == "" or (port is not None and not (port.isdigit()
+                                                             and 0 < int(port) < 65536)):
+        raise ConfigError(f"--ray-address {address!r} must be host:port, ray://host:port or auto "
+                          "(e.g. 127.0.0.1:6379)")
+    return host, RAY_PORTS[scheme] if port is None else int(port)
+
+
+def _auto_address() -> str | None:
+    """The cluster ``auto`` names (``RAY_ADDRESS``, else the last ``ray start``); None if this
+    Ray cannot tell (its private helper moved), ConfigError if there is none."""
+    try:
+        from ray._private.services import canonicalize_bootstrap_address
+    except ImportError:
+        return None
+    try:
+        found = canonicalize_bootstrap_address("auto")
+    except ConnectionError:
+        raise ConfigError("--ray-address auto: no running Ray cluster found; start one (ray "
+                          "start --head), set RAY_ADDRESS or give host:port") from None
+    except ValueError as exc:
+        raise ConfigError(f"--ray-address auto: {exc}") from None
+    return str(found) if found else None

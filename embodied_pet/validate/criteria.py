@@ -31,11 +31,12 @@ import math
 import operator
 import re
 import tomllib
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from embodied_pet.config.checks import show
 from embodied_pet.errors import ConfigError
 
 OPERATORS: dict[str, Callable[[float, float], bool]] = {
@@ -105,11 +106,11 @@ deadlock of an off-at-0 play reading), and eating and playing (each process's ac
 
 
 def parse_rule(metric: str, rule: str, where: str) -> tuple[str, float]:
-    """(op, value) from ``">= 0.5"``; ConfigError naming ``where`` otherwise."""
+    """(op, value) from ``">= 0.5"``; ConfigError naming ``where`` (the file and key) otherwise."""
     m = _RULE.match(rule) if isinstance(rule, str) else None
     if m is None:
-        raise ConfigError(f"criteria file {where}: {metric!r} = {rule!r} must be a comparison "
-                          f"and a number, e.g. \">= 0.5\" (operators: {', '.join(OPERATORS)})")
+        raise ConfigError(f"criteria file {where} = {show(rule)} must be a comparison and a "
+                          f"number, e.g. \">= 0.5\" (operators: {', '.join(OPERATORS)})")
     return m.group(1), float(m.group(2))
 
 
@@ -123,7 +124,8 @@ def load_criteria(path: str | Path, bodies: Iterable[str],
         rooms: per body, the rooms its ``rooms`` table may name.
 
     Raises:
-        ConfigError: an unreadable or malformed file, an unknown table or a bad rule.
+        ConfigError: an unreadable or malformed file, an unknown table, a key of the wrong
+            shape or a bad rule; the message names the file, the key and what it must be.
     """
     p = Path(path)
     try:
@@ -137,35 +139,63 @@ def load_criteria(path: str | Path, bodies: Iterable[str],
     replace = data.pop("replace", False)
     if not isinstance(replace, bool):
         raise ConfigError(f"criteria file {str(p)!r}: replace must be true or false, "
-                          f"got {replace!r}")
-    bodies = list(bodies)
+                          f"got {show(replace)}")
     chosen: dict[tuple[str | None, str | None, str], Criterion] = {}
     if not replace:
         chosen.update({(c.body, c.room, c.metric): c for c in DEFAULT_CRITERIA})
-    for table, rules in data.items():
-        if table != "all" and table not in bodies:
-            raise ConfigError(f"criteria file {str(p)!r}: unknown table [{table}]; use [all] or "
-                              f"a body: {bodies}")
-        if not isinstance(rules, dict):
-            raise ConfigError(f"criteria file {str(p)!r}: {table} must be a table of rules")
-        body = None if table == "all" else table
-        scopes: list[tuple[str | None, dict[str, Any]]] = [(None, rules)]
-        nested = rules.get("rooms") if body is not None else None
-        if nested is not None:
-            if not isinstance(nested, dict):
-                raise ConfigError(f"criteria file {str(p)!r}: {table}.rooms must be a table")
-            for room, room_rules in nested.items():
-                if room not in rooms.get(table, ()):
-                    raise ConfigError(f"criteria file {str(p)!r}: [{table}.rooms.{room}] names no "
-                                      f"room of {table}; rooms: {sorted(rooms.get(table, ()))}")
-                scopes.append((room, room_rules))
-        for room, scope_rules in scopes:
-            for metric, rule in scope_rules.items():
-                if metric == "rooms" and room is None and body is not None:
-                    continue
-                op, value = parse_rule(metric, rule, repr(str(p)))
-                chosen[(body, room, metric)] = Criterion(metric, op, value, body, room)
+    for body, room, where, rules in _scopes(data, repr(str(p)), list(bodies), rooms):
+        for metric, rule in rules.items():
+            op, value = parse_rule(metric, rule, f"{where}.{_key(metric)}")
+            chosen[(body, room, metric)] = Criterion(metric, op, value, body, room)
     return tuple(chosen.values())
+
+
+def _scopes(data: dict[str, Any], file: str, bodies: list[str],
+            rooms: Mapping[str, Iterable[str]]
+            ) -> Iterator[tuple[str | None, str | None, str, dict[str, Any]]]:
+    """(body, room, key path, rules) of each table of a criteria file, its shape checked."""
+    for table, rules in data.items():
+        known = table == "all" or table in bodies
+        if not known and not isinstance(rules, dict):
+            raise ConfigError(f"criteria file {file}: {_key(table)} = {show(rules)} is in no "
+                              f"table; put rules under [all] or a body's table: {bodies}")
+        if not known:
+            raise ConfigError(f"criteria file {file}: unknown table [{table}]; use [all] or "
+                              f"a body: {bodies}")
+        body = None if table == "all" else table
+        rules = _table(rules, file, table, RULES.format(table))
+        own = {k: v for k, v in rules.items() if k != "rooms"}
+        yield body, None, f"{file}: {table}", own
+        if "rooms" not in rules:
+            continue
+        if body is None:
+            raise ConfigError(f"criteria file {file}: all.rooms: [all] has no rooms; put a "
+                              "room's rules under its body's, [<body>.rooms.<room>]")
+        nested = _table(rules["rooms"], file, f"{table}.rooms",
+                        f"a table of rooms, each a table of rules ([{table}.rooms.<room>])")
+        for room, room_rules in nested.items():
+            if room not in rooms.get(table, ()):
+                raise ConfigError(f"criteria file {file}: [{table}.rooms.{room}] names no "
+                                  f"room of {table}; rooms: {sorted(rooms.get(table, ()))}")
+            where = f"{table}.rooms.{_key(room)}"
+            yield body, room, f"{file}: {where}", _table(room_rules, file, where,
+                                                         RULES.format(where))
+
+
+RULES = 'a table of rules ([{}] then lines such as "play.efficiency" = ">= 0.5")'
+"""What a scope of a criteria file must be (``format`` it with the scope's key)."""
+
+
+def _table(value: Any, file: str, where: str, what: str) -> dict[str, Any]:
+    """``value`` if it is a table, else a ConfigError naming the key and what it must be."""
+    if not isinstance(value, dict):
+        raise ConfigError(f"criteria file {file}: {where} must be {what}, got {show(value)}")
+    return value
+
+
+def _key(name: str) -> str:
+    """A TOML key as a file writes it: quoted unless bare (``"play.efficiency"``, ``open``)."""
+    return name if re.fullmatch(r"[A-Za-z0-9_-]+", name) else '"' + name.replace('"', '\\"') + '"'
 
 
 STEP_METRICS = ("success_rate", "reach_rate")

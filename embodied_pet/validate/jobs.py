@@ -3,7 +3,8 @@
 A :class:`Job` carries its whole resolved configuration, so a worker (a local process or a Ray
 task on another machine) needs nothing but the package and the step library's import path.
 :func:`run_job` never raises for a failing episode: the error becomes the result, so one bad
-episode is a failed row, never a lost sweep.
+episode is a failed row, never a lost sweep; a step library that calls ``sys.exit`` or raises
+``KeyboardInterrupt`` fails its episode too (only a real signal, :class:`Interrupted`, stops it).
 """
 
 from __future__ import annotations
@@ -15,9 +16,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from embodied_pet import config, metrics
+from embodied_pet import config, metrics, plugins
 from embodied_pet.bodies import registry
 from embodied_pet.bodies.kind import BodyKind
+from embodied_pet.errors import ConfigError, Interrupted
+
+MAX_EPISODES = 100_000
+"""The most episodes (bodies x rooms x seeds) one sweep runs, so the most seeds it takes."""
 
 
 @dataclass(frozen=True)
@@ -62,14 +67,23 @@ def make_jobs(base: dict[str, Any], bodies: Sequence[str], rooms: Sequence[str],
 
     Args:
         bodies: registered names or plug-ins (``module:attr``, ``path/to/file.py:attr``).
+
+    Raises:
+        ConfigError: more than :data:`MAX_EPISODES` episodes.
     """
-    jobs: list[Job] = []
+    places: list[tuple[str, BodyKind, str]] = []  # (body as named, body, room)
     for spec, kind in registry.get_all([registry.canonical(b) for b in bodies]):
         names = [r for r in (kind.resolve_room(room) for room in rooms) if r is not None]
-        for room in dict.fromkeys(names):
-            for seed in seeds:
-                cfg = job_config(base, kind, spec, room, seed, ticks)
-                jobs.append(Job(len(jobs), kind.name, room, seed, cfg))
+        places.extend((spec, kind, room) for room in dict.fromkeys(names))
+    if len(places) * len(seeds) > MAX_EPISODES:
+        raise ConfigError(f"the sweep has {len(places) * len(seeds):,} episodes ({len(places)} "
+                          f"(body, room) x {len(seeds):,} seeds); it may have at most "
+                          f"{MAX_EPISODES:,}: give fewer seeds, rooms or bodies")
+    jobs: list[Job] = []
+    for spec, kind, room in places:
+        for seed in seeds:
+            cfg = job_config(base, kind, spec, room, seed, ticks)
+            jobs.append(Job(len(jobs), kind.name, room, seed, cfg))
     return jobs
 
 
@@ -95,8 +109,19 @@ def run_job(job: Job) -> dict[str, Any]:
                 "anticipations": metrics.anticipation_metrics(events),
                 "need_histograms": metrics.need_histograms(rows, ep.needs),
                 "wall_s": time.perf_counter() - start}
-    except Exception as exc:  # noqa: BLE001 - any failure of the episode is its result
-        last = traceback.extract_tb(exc.__traceback__)[-1:]
-        where = f" ({last[0].filename.rsplit('/', 1)[-1]}:{last[0].lineno})" if last else ""
-        return {"index": job.index, "error": f"{type(exc).__name__}: {exc}{where}",
+    except Interrupted:  # a real SIGINT, SIGTERM or SIGHUP stops the sweep
+        raise
+    except BaseException as exc:  # noqa: BLE001 - any failure of the episode is its result,
+        return {"index": job.index, "error": error_text(exc),  # a plug-in's sys.exit too
                 "wall_s": time.perf_counter() - start}
+
+
+def error_text(exc: BaseException) -> str:
+    """A failed episode's ``error``: the plug-in, step and line that raised (see
+    :func:`embodied_pet.plugins.blame`), else the exception and its innermost ``file:line``."""
+    blamed = plugins.blame(exc)
+    if blamed is not None:
+        return blamed
+    last = traceback.extract_tb(exc.__traceback__)[-1:]
+    where = f" ({last[0].filename.rsplit('/', 1)[-1]}:{last[0].lineno})" if last else ""
+    return f"{type(exc).__name__}: {exc}{where}"

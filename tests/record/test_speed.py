@@ -49,7 +49,7 @@ def test_a_real_time_clip_has_its_frames_and_the_pet_moves_little_between_them(t
 @pytest.mark.slow
 def test_the_cli_takes_a_speed_and_a_stretch_of_ticks(tmp_path):
     out = tmp_path / "run"
-    res = subprocess.run([sys.executable, "-m", "embodied_pet.cli", "run", "--body", "grid",
+    res = subprocess.run([sys.executable, "-m", "embodied_pet", "run", "--body", "grid",
                           "--ticks", "30", "--speed", "2", "--video-ticks", "10:20", "--fps", "10",
                           "--no-rerun", "--quiet", "--out", str(out)],
                          capture_output=True, text=True, check=False)
@@ -60,7 +60,7 @@ def test_the_cli_takes_a_speed_and_a_stretch_of_ticks(tmp_path):
 
 @pytest.mark.parametrize("arg", ["--video-ticks=20:10", "--video-ticks=a:b", "--speed=0"])
 def test_a_bad_speed_or_stretch_exits_2(tmp_path, arg):
-    res = subprocess.run([sys.executable, "-m", "embodied_pet.cli", "run", "--body", "grid",
+    res = subprocess.run([sys.executable, "-m", "embodied_pet", "run", "--body", "grid",
                           "--quiet", "--out", str(tmp_path / "run"), arg],
                          capture_output=True, text=True, check=False)
     assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1

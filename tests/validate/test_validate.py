@@ -143,13 +143,54 @@ def test_bad_input_exits_2_with_one_line_and_no_folder(tmp_path, args, says):
 
 def test_an_episode_that_raises_is_a_failed_row_and_the_sweep_exits_1(tmp_path):
     out = tmp_path / "v"
-    res = cli("validate", "--library", str(LIBS / "raises_later.py"), "--bodies", "grid",
+    lib = LIBS / "raises_later.py"
+    res = cli("validate", "--library", str(lib), "--bodies", "grid",
               "--seeds", "0-2", "--ticks", "100", "--out", str(out), "--quiet")
     assert res.returncode == 1, res.stderr
     episodes = (out / "episodes.csv").read_text().splitlines()
-    assert len(episodes) == 4 and all(",error,RuntimeError: brittle step broke" in line
-                                      for line in episodes[1:])
+    named = f",error,library '{lib}:LIBRARY': step LOOK raised RuntimeError: brittle step broke"
+    assert len(episodes) == 4 and all(named in line and f"({lib.name}:{_line(lib, 'raise ')})"
+                                      in line for line in episodes[1:]), episodes
     assert "episode runs == 1 [all] fails on grid-open-seed0" in res.stdout
+
+
+@pytest.mark.parametrize("attr,says", [
+    ("EXITS", "step LOOK called sys.exit(0)"),
+    ("INTERRUPTS", "step LOOK raised KeyboardInterrupt"),
+])
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_a_step_that_exits_or_raises_keyboardinterrupt_is_a_failed_row(tmp_path, attr, says,
+                                                                       workers):
+    """Neither a success (exit 0, no report) nor a Ctrl-C (exit 130): the sweep goes on."""
+    out = tmp_path / "v"
+    lib = LIBS / "raises_later.py"
+    res = cli("validate", "--library", f"{lib}:{attr}", "--bodies", "grid", "--seeds", "0-1",
+              "--ticks", "100", "--workers", workers, "--out", str(out), "--quiet")
+    assert res.returncode == 1, res.stderr
+    episodes = (out / "episodes.csv").read_text().splitlines()
+    line = f"({lib.name}:{_line(lib, 'raise ')})"
+    assert len(episodes) == 3 and all(says in e and line in e for e in episodes[1:]), episodes
+    assert "episode runs == 1 [all] fails on grid-open-seed0" in res.stdout
+    assert "interrupted" not in res.stderr
+
+
+def test_a_body_plug_in_that_raises_in_the_probe_fails_its_episodes_not_the_sweep(tmp_path):
+    """The probe builds seed 1, which the body cannot: that episode is a failed row naming the
+    body, seed 0 runs, and the sweep exits 1 with its report."""
+    body = LIBS / "odd_seeds_body.py"
+    out = tmp_path / "v"
+    res = cli("validate", "--bodies", str(body), "--seeds", "0-1", "--ticks", "50", "--workers",
+              "1", "--out", str(out), "--quiet")
+    assert res.returncode == 1, res.stderr
+    rows = (out / "episodes.csv").read_text().splitlines()[1:]
+    assert rows[0].startswith("oddgrid,open,0,ok,"), rows
+    assert rows[1].startswith(f"oddgrid,open,1,error,body '{body}:BODY': raised RuntimeError: no "
+                              f"body for the odd seed 1 ({body.name}:{_line(body, 'raise ')})"), rows
+
+
+def _line(path: Path, needle: str) -> int:
+    """The number of the first line of ``path`` that holds ``needle``."""
+    return next(i for i, text in enumerate(path.read_text().splitlines(), 1) if needle in text)
 
 
 def test_a_worker_that_dies_costs_only_its_own_episode():

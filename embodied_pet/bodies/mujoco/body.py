@@ -38,10 +38,10 @@ from embodied_pet.bodies.contract import FigureGeometry, Folder, Reporter
 from embodied_pet.bodies.movement import Movement
 from embodied_pet.bodies.mujoco import odor, watchdog
 from embodied_pet.bodies.mujoco.battery import Battery
-from embodied_pet.bodies.mujoco.controller import Drive, heading_of
+from embodied_pet.bodies.mujoco.controller import ControllerConfig, Drive, heading_of
 from embodied_pet.bodies.mujoco.faults import Faults
 from embodied_pet.bodies.mujoco.models import RoomSpec, build_scene, room_variant
-from embodied_pet.bodies.mujoco.physics import PetPhysics
+from embodied_pet.bodies.mujoco.physics import DriveLimits, PetPhysics
 from embodied_pet.bodies.mujoco.settings import MujocoSettings
 from embodied_pet.bodies.mujoco.skirting import skirting_width
 from embodied_pet.core.needs import Need
@@ -95,11 +95,15 @@ class MujocoBody:
         self._d = self.physics.data.ptr
         dt = float(m.opt.timestep)
         self.steps_per_tick = steps = round(s.tick_seconds / dt)
-        if steps < s.control_substeps or steps % s.control_substeps:
+        period = s.control_substeps * dt
+        if (steps < s.control_substeps or steps % s.control_substeps
+                or abs(steps * dt - s.tick_seconds) > 1e-9 * max(1.0, s.tick_seconds)):
+            near = max(1, round(s.tick_seconds / period)) * period
             raise ConfigError(
-                f"mujoco.tick_seconds ({s.tick_seconds}) must be a positive multiple of "
-                f"control_substeps ({s.control_substeps}) physics steps of {dt} s, "
-                f"e.g. {s.control_substeps * dt * 25:g}")
+                f"mujoco.tick_seconds ({s.tick_seconds}) must be a whole number of control "
+                f"periods (control_substeps {s.control_substeps} x the {dt:g} s physics step = "
+                f"{period:g} s), e.g. {near:g}; it is never rounded")
+        _check_drive(s.controller, self.physics.drive_speed_limits())
         self._controls = steps // s.control_substeps
         self._resolve(m)
         self._docks = [tuple(p) for p in self.physics.dock_positions().tolist()]
@@ -324,3 +328,17 @@ class MujocoBody:
                                           "value": round(v.value, 6), "message": v.message})
             if v.fatal or (v.stops and self.settings.watchdog == "stop"):
                 raise SimulationError(v.message)
+
+
+def _check_drive(c: ControllerConfig, limits: DriveLimits) -> None:
+    """The controller's speeds must lie within the actuators' ranges: a speed the motors cannot
+    reach would be capped without a word, and config.json would record what did not run."""
+    fast = max(limits.forward[1], -limits.forward[0])
+    for name in ("cruise_speed", "play_speed", "backoff_speed"):
+        if getattr(c, name) > fast:
+            raise ConfigError(f"mujoco.controller.{name} ({getattr(c, name)!r} m/s) exceeds the "
+                              f"drive actuator's range, {fast:g} m/s; give at most {fast:g}")
+    turn = max(limits.turn[1], -limits.turn[0])
+    if c.max_turn_rate > turn:
+        raise ConfigError(f"mujoco.controller.max_turn_rate ({c.max_turn_rate!r} rad/s) exceeds "
+                          f"the turn actuator's range, {turn:g} rad/s; give at most {turn:g}")

@@ -25,6 +25,19 @@ ODOR_FLOWS = ("around", "straight")
 MAX_TICK_SECONDS = 10.0
 """The longest tick, s (a tick runs in control periods, so Ctrl-C still answers within one)."""
 MAX_CONTROL_SUBSTEPS = 1000
+BOUNDS: dict[str, tuple[float, float, bool]] = {
+    "tick_seconds": (0.0, MAX_TICK_SECONDS, True),
+    "odor_length": (0.01, 100.0, False),  # an e-fold per 1 cm at least: exp() stays finite
+    "ball_reach": (0.0, 2.0, True),       # saturated within 2 m of the ball at most
+    "block_fraction": (0.0, 1.0, True),
+    "aligned": (0.0, math.pi, True),
+    "max_speed": (0.0, 100.0, True),
+    "odor_noise": (0.0, 0.5, False),
+    "drive_noise": (0.0, 1.0, False),
+    "change_dead_band": (0.0, 0.5, False),
+    "min_expected_progress": (0.0, 10.0, False),
+}
+"""(low, high, low excluded) per number field: a value outside is refused, never clipped."""
 
 
 @dataclass(frozen=True)
@@ -101,19 +114,12 @@ class MujocoSettings:
             if not ok:
                 raise ConfigError(f"mujoco.faults holds [name, tick] pairs with name one of "
                                   f"{list(FAULTS)} and tick >= 0; got {fault!r}")
-        positive = ("tick_seconds", "odor_length", "ball_reach", "block_fraction", "aligned",
-                    "max_speed")
-        for name in positive:
+        for name, (lo, hi, open_lo) in BOUNDS.items():
             v = getattr(self, name)
-            if not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
-                raise ConfigError(f"mujoco.{name} must be a number > 0, got {v!r}")
-        for name in ("odor_noise", "drive_noise", "change_dead_band", "min_expected_progress"):
-            v = getattr(self, name)
-            if not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
-                raise ConfigError(f"mujoco.{name} must be a number >= 0, got {v!r}")
-        if self.tick_seconds > MAX_TICK_SECONDS:
-            raise ConfigError(f"mujoco.tick_seconds must be at most {MAX_TICK_SECONDS:g} s, got "
-                              f"{self.tick_seconds!r}")
+            ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+            if not ok or not (lo < v if open_lo else lo <= v) or v > hi:
+                raise ConfigError(f"mujoco.{name} must be a number in {'(' if open_lo else '['}"
+                                  f"{lo:g}, {hi:g}], got {v!r}")
         substeps = self.control_substeps
         if not isinstance(substeps, int) or not 1 <= substeps <= MAX_CONTROL_SUBSTEPS:
             raise ConfigError(f"mujoco.control_substeps must be an integer in [1, "
