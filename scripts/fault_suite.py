@@ -20,7 +20,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from embodied_pet.bodies.mujoco.faults import FAULTS
+from embodied_pet.bodies.arena.faults import FAULTS
 from embodied_pet.validate import parse_seeds
 
 ARTEFACTS = ("episode.csv", "trace.jsonl", "config.json", "fig4_needs.png", "fig5_occurrences.png",

@@ -458,7 +458,7 @@ def test_odor_noise_bursts_that_overlap_end_with_the_last_and_restore_the_noise(
     (["--fault", "meteor@10"], "--fault must be NAME@TICK with NAME one of"),
     (["--fault", "push"], "--fault must be NAME@TICK"),
     (["--body", "grid", "--fault", "push@3"],
-     "--fault applies to a body with faults (mujoco); the grid body has none"),
+     "--fault applies to a body with faults (mujoco, dog); the grid body has none"),
     (["--fault", "push@\u00b2"], "--fault must be NAME@TICK"),
     (["--fault", "flip@5"], "fault flip@5 comes after the run's last tick (4)"),
 ])

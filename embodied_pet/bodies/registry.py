@@ -21,6 +21,7 @@ __all__ = ["BUILTIN", "DEFAULT_BODIES", "DEFAULT_BODY", "DEFAULT_ROOM", "LAYOUT_
 BUILTIN: dict[str, str] = {
     "mujoco": "embodied_pet.bodies.mujoco.kind:KIND",
     "grid": "embodied_pet.bodies.grid.kind:KIND",
+    "dog": "embodied_pet.bodies.dog.kind:KIND",
 }
 """The built-in bodies: name -> ``module:attr`` of its BodyKind (imported when first asked)."""
 

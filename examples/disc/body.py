@@ -10,9 +10,9 @@ from typing import Any
 
 import numpy as np
 
+from embodied_pet.bodies.arena import odor
 from embodied_pet.bodies.contract import FigureGeometry, Folder, Reporter, Violation
 from embodied_pet.bodies.movement import Movement
-from embodied_pet.bodies.mujoco import odor
 from embodied_pet.core.needs import Need
 from embodied_pet.core.outcomes import Amplitude, Result, Vector, change_of
 from embodied_pet.core.primitives import Primitive, bind

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from embodied_pet.bodies.mujoco.skirting import corner_cove, room_ramps
+from embodied_pet.bodies.arena.skirting import corner_cove, room_ramps
 
 from .settings import ROOMS, Room
 

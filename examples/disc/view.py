@@ -7,8 +7,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from embodied_pet.bodies.arena.skirting import SKIRTING_HEIGHT, cove_top, skirting_width
 from embodied_pet.bodies.contract import RGB, FrameSource
-from embodied_pet.bodies.mujoco.skirting import SKIRTING_HEIGHT, cove_top, skirting_width
 from embodied_pet.bodies.rendering import MujocoFrames
 from embodied_pet.bodies.scene import Boxes, PoseSampler, Scene, floor_box, outer_walls
 

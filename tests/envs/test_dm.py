@@ -41,7 +41,7 @@ class MujocoForageFollowsTheDmEnvContract(_Contract, absltest.TestCase):
 
 
 def test_every_body_and_task_of_the_suite_loads() -> None:
-    assert suite.ALL_TASKS == (("mujoco", "forage"), ("grid", "forage"))
+    assert suite.ALL_TASKS == (("mujoco", "forage"), ("grid", "forage"), ("dog", "forage"))
 
 
 def test_the_specs_type_the_outcomes_and_the_needs() -> None:

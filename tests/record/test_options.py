@@ -13,7 +13,7 @@ def test_config_gl_backends_are_the_selectable_ones():
 
 
 def test_the_mujoco_kinds_cameras_exist_in_the_pet_scene():
-    from embodied_pet.bodies.mujoco.models import build_scene
+    from embodied_pet.bodies.arena.models import build_scene
 
     root = build_scene()
     cameras = registry.builtin("mujoco").cameras

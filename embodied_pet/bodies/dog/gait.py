@@ -27,6 +27,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+TICK_SECONDS = 1.5
+"""The move tick the gait is measured and tuned at (scripts/probe_dog_gait.py): a move walks 4
+steps (each diagonal pair twice), the last foot lands at 1.365 s and the dog stands still for the
+rest. A free move travels 0.427 ± 0.009 m (1.0 s ticks: 0.141 ± 0.008 m; 0.5 s ticks, with a
+0.42 s gait period: 0.078 ± 0.012 m)."""
+
+
 LEGS = ("front_left", "front_right", "back_right", "back_left")
 """Leg order of every per-leg array: the order of the legs in dm_control's quadruped.xml."""
 

@@ -21,15 +21,14 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from embodied_pet.bodies.dog.gait import GaitParams, MovePlan, plan_move, stance_targets
+from embodied_pet.bodies.dog.gait import (
+    TICK_SECONDS,
+    GaitParams,
+    MovePlan,
+    plan_move,
+    stance_targets,
+)
 from embodied_pet.bodies.dog.quadruped import DogIndex, leg_geometry
-
-TICK_SECONDS = 1.5
-"""The move tick the gait is measured and tuned at (scripts/probe_dog_gait.py): a move walks 4
-steps (each diagonal pair twice), the last foot lands at 1.365 s and the dog stands still for the
-rest. A free move travels 0.427 ± 0.009 m (1.0 s ticks: 0.141 ± 0.008 m; 0.5 s ticks, with a
-0.42 s gait period: 0.078 ± 0.012 m)."""
-
 
 TURN_QUANTUM = math.radians(0.25)
 """A move's planned heading correction is a whole number of these (so plans can be reused); the

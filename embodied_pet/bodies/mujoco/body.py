@@ -25,7 +25,6 @@ the controller once per control period (``control_substeps`` physics steps).
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import math
 from collections.abc import Callable
@@ -34,38 +33,25 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from embodied_pet.bodies.arena import odor, watchdog
+from embodied_pet.bodies.arena.battery import Battery
+from embodied_pet.bodies.arena.faults import Faults
+from embodied_pet.bodies.arena.models import build_scene, room_variant
+from embodied_pet.bodies.arena.rooms import random_start
+from embodied_pet.bodies.arena.skirting import skirting_width
 from embodied_pet.bodies.contract import FigureGeometry, Folder, Reporter
 from embodied_pet.bodies.movement import Movement
-from embodied_pet.bodies.mujoco import odor, watchdog
-from embodied_pet.bodies.mujoco.battery import Battery
 from embodied_pet.bodies.mujoco.controller import ControllerConfig, Drive, heading_of
-from embodied_pet.bodies.mujoco.faults import Faults
-from embodied_pet.bodies.mujoco.models import RoomSpec, build_scene, room_variant
 from embodied_pet.bodies.mujoco.physics import DriveLimits, PetPhysics
 from embodied_pet.bodies.mujoco.settings import MujocoSettings
-from embodied_pet.bodies.mujoco.skirting import skirting_width
 from embodied_pet.core.needs import Need
 from embodied_pet.core.outcomes import Amplitude, Result, Vector, change_of
 from embodied_pet.core.primitives import Primitive, bind
-from embodied_pet.errors import ConfigError, SimulationError
+from embodied_pet.errors import ConfigError
 from embodied_pet.skills.movement import PRIMITIVE_AXES as AXES
 from embodied_pet.skills.pet import PRIMITIVES
 
 _RESULTS = (Result(0), Result(1))
-
-
-def _start_positions(spec: RoomSpec, rng: np.random.Generator) -> RoomSpec:
-    """The room with a seeded random start pose for the pet and the ball, clear of docks."""
-    hx, hy = spec.size[0] / 2 - 0.35, spec.size[1] / 2 - 0.35
-    docks = np.array(spec.docks)
-    for _ in range(1000):
-        x, y = rng.uniform(-hx, hx), rng.uniform(-hy, hy)
-        bx, by = rng.uniform(-hx, hx), rng.uniform(0.0, hy)
-        clear = np.hypot(*(docks - (x, y)).T).min() > 0.7 and math.hypot(bx - x, by - y) > 0.6
-        if clear and np.hypot(*(docks - (bx, by)).T).min() > 0.6:
-            return dataclasses.replace(spec, ball=(float(bx), float(by)),
-                                       pet_start=(float(x), float(y), float(rng.uniform(-math.pi, math.pi))))
-    return spec
 
 
 class MujocoBody:
@@ -85,7 +71,7 @@ class MujocoBody:
         spec = room_variant(s.room)
         own_start = s.start == "room" or (s.start == "auto" and bool(spec.obstacles))
         if not own_start:
-            spec = _start_positions(spec, self.rng)
+            spec = random_start(spec, self.rng)
         self.spec = spec
         self.mjcf_model = build_scene(spec)
         self.physics = PetPhysics.from_mjcf_model(self.mjcf_model)
@@ -317,17 +303,7 @@ class MujocoBody:
             self.report(kind, fields)
 
     def _watch(self) -> None:
-        """The watchdogs after the tick's physics: report each failure as it begins; stop the
-        run on a fatal one, or on any that stops under the ``stop`` policy."""
-        failing = watchdog.inspect(self)
-        before = {(v.check, v.what) for v in self.violations}
-        self.violations = failing
-        for v in failing:
-            if (v.check, v.what) not in before:
-                self._report("watchdog", {"check": v.check, "what": v.what,
-                                          "value": round(v.value, 6), "message": v.message})
-            if v.fatal or (v.stops and self.settings.watchdog == "stop"):
-                raise SimulationError(v.message)
+        watchdog.watch(self, self.settings.watchdog)
 
 
 def _check_drive(c: ControllerConfig, limits: DriveLimits) -> None:

@@ -7,10 +7,10 @@ from __future__ import annotations
 
 import os
 
+from embodied_pet.bodies.arena.faults import FAULTS, check_within
+from embodied_pet.bodies.arena.rooms import ROOM_VARIANTS
 from embodied_pet.bodies.contract import Body, BodyView
 from embodied_pet.bodies.kind import BodyKind
-from embodied_pet.bodies.mujoco.faults import FAULTS
-from embodied_pet.bodies.mujoco.rooms import ROOM_VARIANTS
 from embodied_pet.bodies.mujoco.settings import MujocoSettings
 from embodied_pet.errors import ConfigError, SimulationError
 
@@ -25,8 +25,8 @@ def make(settings: MujocoSettings, seed: int) -> Body:
         ConfigError: the MJCF models that ``$EMBODIED_PET_MODELS`` points to cannot be loaded
             (the packaged models are assumed sound: their failure is a bug, not bad input).
     """
+    from embodied_pet.bodies.arena.models import MODELS_ENV
     from embodied_pet.bodies.mujoco.body import MujocoBody
-    from embodied_pet.bodies.mujoco.models import MODELS_ENV
 
     if not os.environ.get(MODELS_ENV):
         return MujocoBody(settings, seed=seed)
@@ -53,10 +53,7 @@ def view(body: Body) -> BodyView:
 
 def check(settings: MujocoSettings, ticks: int) -> None:
     """A fault must come within the run."""
-    late = [f"{name}@{tick}" for name, tick in settings.faults if tick >= ticks]
-    if late:
-        raise ConfigError(f"fault {late[0]} comes after the run's last tick ({ticks - 1}): "
-                          "give a tick below ticks")
+    check_within(settings.faults, ticks)
 
 
 KIND = BodyKind(

@@ -16,7 +16,7 @@ import mujoco
 import numpy as np
 from dm_control import mjcf
 
-from embodied_pet.bodies.mujoco.models import BALL_RADIUS, PET_REST_HEIGHT, RoomSpec, build_scene
+from embodied_pet.bodies.arena.models import BALL_RADIUS, PET_REST_HEIGHT, RoomSpec, build_scene
 
 
 class DriveLimits(NamedTuple):

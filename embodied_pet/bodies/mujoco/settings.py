@@ -11,12 +11,12 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from embodied_pet.bodies.arena.battery import BatteryConfig
+from embodied_pet.bodies.arena.faults import FAULTS
+from embodied_pet.bodies.arena.rooms import ROOM_VARIANTS
+from embodied_pet.bodies.arena.watchdog import WATCHDOGS
 from embodied_pet.bodies.kind import check_fields
-from embodied_pet.bodies.mujoco.battery import BatteryConfig
 from embodied_pet.bodies.mujoco.controller import ControllerConfig
-from embodied_pet.bodies.mujoco.faults import FAULTS
-from embodied_pet.bodies.mujoco.rooms import ROOM_VARIANTS
-from embodied_pet.bodies.mujoco.watchdog import WATCHDOGS
 from embodied_pet.errors import ConfigError, check_one_of
 
 ROOMS = tuple(ROOM_VARIANTS)

@@ -13,10 +13,11 @@ import numpy as np
 import pytest
 
 from embodied_pet import config, runner
-from embodied_pet.bodies.mujoco import odor
-from embodied_pet.bodies.mujoco.body import MujocoBody, SimulationError
+from embodied_pet.bodies.arena import odor
+from embodied_pet.bodies.mujoco.body import MujocoBody
 from embodied_pet.bodies.mujoco.controller import ControllerConfig, drive_command
 from embodied_pet.core.outcomes import Result, Vector
+from embodied_pet.errors import SimulationError
 
 from helpers import pet_body
 

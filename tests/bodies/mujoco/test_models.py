@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 from dm_control import mjcf
 
-from embodied_pet.bodies.mujoco import models
-from embodied_pet.bodies.mujoco.models import (
+from embodied_pet.bodies.arena import models
+from embodied_pet.bodies.arena.models import (
     CORNERS,
     ROOM_VARIANTS,
     Obstacle,

@@ -6,8 +6,8 @@ import math
 
 import pytest
 
-from embodied_pet.bodies.mujoco.odor import Obstacles, concentration, direction
-from embodied_pet.bodies.mujoco.rooms import MIN_PASSAGE, Obstacle, RoomSpec
+from embodied_pet.bodies.arena.odor import Obstacles, concentration, direction
+from embodied_pet.bodies.arena.rooms import MIN_PASSAGE, Obstacle, RoomSpec
 
 HALF = (2.0, 2.0)
 M = 0.19  # the margin

@@ -10,13 +10,14 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 import pytest
 
-from embodied_pet.bodies.mujoco import odor
-from embodied_pet.bodies.mujoco.body import MujocoBody, SimulationError
-from embodied_pet.bodies.mujoco.models import BALL_RADIUS
+from embodied_pet.bodies.arena import odor
+from embodied_pet.bodies.arena.models import BALL_RADIUS
+from embodied_pet.bodies.arena.rooms import room_variant
+from embodied_pet.bodies.arena.skirting import skirting_width
+from embodied_pet.bodies.mujoco.body import MujocoBody
 from embodied_pet.bodies.mujoco.physics import PetPhysics
-from embodied_pet.bodies.mujoco.rooms import room_variant
-from embodied_pet.bodies.mujoco.skirting import skirting_width
 from embodied_pet.core.outcomes import Vector
+from embodied_pet.errors import SimulationError
 
 from helpers import pet_body
 

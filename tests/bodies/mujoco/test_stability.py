@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from embodied_pet.bodies.mujoco.models import room_variant
+from embodied_pet.bodies.arena.models import room_variant
 from embodied_pet.bodies.mujoco.physics import PetPhysics
 
 

@@ -1,6 +1,6 @@
 """Where the pet's MJCF models live, and room variants composed from them with dm_control.mjcf.
 
-The XML files (`pet.xml`, `room.xml`, `scene.xml`) ship as package data in `embodied_pet/bodies/mujoco/models`.
+The XML files (`pet.xml`, `room.xml`, `scene.xml`) ship as package data in `embodied_pet/bodies/arena/models`.
 `build_scene` loads `scene.xml` and adapts the room to a `RoomSpec`: room size (floor and walls),
 food docks, interior obstacles, the ball, the pet's start pose and the overview camera.
 """
@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 from dm_control import mjcf
 
-from embodied_pet.bodies.mujoco.rooms import (  # noqa: F401  (re-exported: the room API)
+from embodied_pet.bodies.arena.rooms import (  # noqa: F401  (re-exported: the room API)
     BALL_RADIUS,
     DOCK_RADIUS,
     PET_REST_HEIGHT,
@@ -27,7 +27,7 @@ from embodied_pet.bodies.mujoco.rooms import (  # noqa: F401  (re-exported: the 
     RoomSpec,
     room_variant,
 )
-from embodied_pet.bodies.mujoco.skirting import Ramp, corner_cove, obstacle_hull, room_ramps
+from embodied_pet.bodies.arena.skirting import Ramp, corner_cove, obstacle_hull, room_ramps
 
 MODELS_ENV = "EMBODIED_PET_MODELS"
 """Environment variable that, when set, names a folder to use instead of the packaged models."""
@@ -55,7 +55,7 @@ def model_dir() -> Path:
                                     f"point it at a folder with pet.xml, room.xml, scene.xml or unset it")
         return chosen
     try:
-        candidates.append(Path(str(importlib.resources.files("embodied_pet.bodies.mujoco")
+        candidates.append(Path(str(importlib.resources.files("embodied_pet.bodies.arena")
                                    / "models")))
     except (ModuleNotFoundError, TypeError):  # pragma: no cover - only for broken installs
         pass
@@ -81,8 +81,8 @@ def _add_dock(root: mjcf.RootElement, template: mjcf.Element, index: int) -> mjc
     return body
 
 
-def _overview_pose(size: tuple[float, float], fovy_deg: float,
-                   aspect: float = 4 / 3) -> tuple[np.ndarray, np.ndarray]:
+def _overview_pose(size: tuple[float, float], fovy_deg: float, aspect: float = 4 / 3,
+                   scale: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """Position and xyaxes of a camera south of the room that sees all of it.
 
     The camera looks at the room centre from `OVERVIEW_ELEVATION` below the horizon; its distance
@@ -92,9 +92,9 @@ def _overview_pose(size: tuple[float, float], fovy_deg: float,
     look = np.array([0.0, math.cos(e), -math.sin(e)])
     x_axis = np.array([1.0, 0.0, 0.0])
     y_axis = np.array([0.0, math.sin(e), math.cos(e)])
-    hx, hy = size[0] / 2 + WALL_THICKNESS, size[1] / 2 + WALL_THICKNESS
+    hx, hy = size[0] / 2 + WALL_THICKNESS * scale, size[1] / 2 + WALL_THICKNESS * scale
     corners = np.array([(sx * hx, sy * hy, z) for sx in (-1, 1) for sy in (-1, 1)
-                        for z in (0.0, WALL_HEIGHT)])
+                        for z in (0.0, WALL_HEIGHT * scale)])
     tan_v = math.tan(math.radians(fovy_deg) / 2) * 0.95
     tan_h = tan_v * aspect
 
@@ -143,21 +143,11 @@ def _place_ramp(root: mjcf.RootElement, name: str, ramp: Ramp) -> None:
     geom.pos, geom.size, geom.zaxis = list(ramp.pos), list(ramp.size), list(ramp.zaxis)
 
 
-def build_scene(spec: RoomSpec | None = None) -> mjcf.RootElement:
-    """Loads scene.xml and adapts it to `spec`.
-
-    Resizes the floor and moves the walls to `spec.size`, places the docks (adding ones shaped like
-    dock_0 or removing extras), adds obstacles as geoms `obstacle_0`, `obstacle_1`, ... (class
-    `wall`), places the ball and the pet, and aims the overview camera at the whole room.
-
-    Args:
-        spec: the room; the default room when None.
-
-    Returns:
-        The MJCF root, ready for `PetPhysics.from_mjcf_model` or `to_xml_string`.
-    """
-    spec = spec or RoomSpec()
-    root = mjcf.from_path(str(model_dir() / "scene.xml"))
+def shape_room(root: mjcf.RootElement, spec: RoomSpec) -> None:
+    """Adapts the room in ``root`` (room.xml's elements) to ``spec``: resizes the floor and
+    moves the walls, skirting and coves to ``spec.size``, places the docks (adding ones shaped
+    like dock_0 or removing extras), adds obstacles as geoms ``obstacle_0``, ... (class
+    ``wall``) with their skirting, and places the ball."""
     hx, hy = spec.size[0] / 2, spec.size[1] / 2
     t, h = WALL_THICKNESS / 2, WALL_HEIGHT / 2
 
@@ -200,6 +190,23 @@ def build_scene(spec: RoomSpec | None = None) -> mjcf.RootElement:
                            mesh=f"obstacle_{i}_skirting", pos=[cx, cy, 0.0])
 
     _required(root, "body", "ball").pos = [spec.ball[0], spec.ball[1], BALL_RADIUS]
+
+
+def build_scene(spec: RoomSpec | None = None) -> mjcf.RootElement:
+    """Loads scene.xml (the wheeled pet in its room) and adapts it to `spec`.
+
+    The room as :func:`shape_room` makes it, the pet at its start pose, and the overview camera
+    aimed at the whole room.
+
+    Args:
+        spec: the room; the default room when None.
+
+    Returns:
+        The MJCF root, ready for `PetPhysics.from_mjcf_model` or `to_xml_string`.
+    """
+    spec = spec or RoomSpec()
+    root = mjcf.from_path(str(model_dir() / "scene.xml"))
+    shape_room(root, spec)
     x, y, heading = spec.pet_start
     pet = _required(root, "body", "pet")
     pet.pos = [x, y, PET_REST_HEIGHT]
@@ -208,6 +215,64 @@ def build_scene(spec: RoomSpec | None = None) -> mjcf.RootElement:
     camera = _required(root, "camera", "overview")
     camera.pos, camera.xyaxes = _overview_pose(spec.size, camera.fovy or 45.0)
     return root
+
+
+def scaled(spec: RoomSpec, scale: float) -> RoomSpec:
+    """``spec`` with every length multiplied by ``scale`` (the room of a larger body)."""
+    def xy(p: tuple[float, ...]) -> tuple[float, float]:
+        return (p[0] * scale, p[1] * scale)
+
+    return RoomSpec(size=xy(spec.size), docks=tuple(xy(d) for d in spec.docks),
+                    obstacles=tuple(Obstacle(xy(o.center), xy(o.half_size), o.height * scale)
+                                    for o in spec.obstacles),
+                    ball=xy(spec.ball),
+                    pet_start=(*xy(spec.pet_start), spec.pet_start[2]),
+                    start_hunger=spec.start_hunger, scale=scale)
+
+
+def room_scene(spec: RoomSpec, timestep: float) -> mjcf.RootElement:
+    """The room alone (room.xml: no pet), shaped for ``spec`` at its ``scale`` (every length of
+    the wheeled pet's room multiplied, the ball's mass by the cube), with the scene's lights,
+    sky, off-screen buffer and an overview camera: a larger body is attached into it."""
+    k = spec.scale
+    unit = scaled(spec, 1.0 / k) if k != 1.0 else spec
+    root = mjcf.from_path(str(model_dir() / "room.xml"))
+    shape_room(root, unit)
+    if k != 1.0:
+        _scale_lengths(root, k)
+    root.option.timestep = timestep
+    root.option.flag.autoreset = "disable"
+    g = root.visual.get_children("global")
+    g.offwidth, g.offheight = 1920, 1080
+    root.visual.get_children("quality").shadowsize = 2048
+    light = root.visual.get_children("headlight")
+    light.active, light.ambient, light.diffuse, light.specular = 1, [0.3] * 3, [0.4] * 3, [0] * 3
+    root.asset.add("texture", name="sky", type="skybox", builtin="gradient",
+                   rgb1=[0.4, 0.6, 0.8], rgb2=[0, 0, 0], width=32, height=192)
+    hx, hy = spec.size[0] / 2, spec.size[1] / 2
+    root.worldbody.add("light", name="sun", pos=[0, 0, 2.5 * max(hx, hy)], dir=[0, 0, -1],
+                       cutoff=60, exponent=1, diffuse=[0.7] * 3, castshadow=True)
+    root.worldbody.add("light", name="fill", pos=[0, -hy * 1.5, hy * 1.5], dir=[0, 1, -1],
+                       diffuse=[0.2] * 3, castshadow=False)
+    pos, xyaxes = _overview_pose(spec.size, 45.0, scale=k)
+    root.worldbody.add("camera", name="overview", pos=pos, xyaxes=xyaxes, fovy=45)
+    return root
+
+
+def _scale_lengths(root: mjcf.RootElement, k: float) -> None:
+    """Every length in the room ``root`` multiplied by ``k``: positions, sizes, mesh vertices;
+    an explicit mass by ``k`` cubed (the same material, a larger body)."""
+    for mesh in root.asset.find_all("mesh"):
+        if mesh.vertex is not None:
+            mesh.vertex = [v * k for v in mesh.vertex]
+    for element in root.worldbody.find_all("body") + root.worldbody.find_all("geom") \
+            + root.worldbody.find_all("site"):
+        if element.pos is not None:
+            element.pos = [v * k for v in element.pos]
+        if element.tag != "body" and element.size is not None:
+            element.size = [v * k for v in element.size]
+        if element.tag == "geom" and element.mass is not None:
+            element.mass = element.mass * k ** 3
 
 
 def scene_xml(spec: RoomSpec | None = None) -> str:

@@ -14,6 +14,7 @@ import math
 from typing import Any
 
 from embodied_pet.bodies.contract import Violation
+from embodied_pet.errors import SimulationError
 
 UPRIGHT_MIN = 0.5
 """The chassis axis's world z below which the pet has tipped over (1: upright, 0: on its side)."""
@@ -58,3 +59,18 @@ def inspect(body: Any) -> list[Violation]:
         out.append(Violation("battery_empty", "pet", 0.0,
                              f"the pet's battery is empty {at}: its motors stop", stops=False))
     return out
+
+
+def watch(body: Any, policy: str) -> None:
+    """The watchdogs after a tick's physics: report each failure as it begins (a ``watchdog``
+    event through ``body._report``); stop the run on a fatal one, or on any that stops under
+    the ``stop`` policy. ``body.violations`` holds the failures after this tick."""
+    failing = inspect(body)
+    before = {(v.check, v.what) for v in body.violations}
+    body.violations = failing
+    for v in failing:
+        if (v.check, v.what) not in before:
+            body._report("watchdog", {"check": v.check, "what": v.what,
+                                      "value": round(v.value, 6), "message": v.message})
+        if v.fatal or (v.stops and policy == "stop"):
+            raise SimulationError(v.message)

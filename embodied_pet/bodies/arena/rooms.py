@@ -5,8 +5,11 @@ variants. Plain data with no engine import, so a configuration can be checked be
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
+
+import numpy as np
 
 DOCK_RADIUS = 0.3
 """Radius of a dock's charging zone in m (the `dock_N_zone` site in room.xml)."""
@@ -53,10 +56,11 @@ class Obstacle:
             raise ValueError(f"obstacle height {self.height:g} must be > 0")
 
 
-def _check_passages(obstacles: tuple[Obstacle, ...], half: tuple[float, float]) -> None:
-    """Every gap an obstacle leaves to a wall or another obstacle is 0 or at least MIN_PASSAGE."""
+def _check_passages(obstacles: tuple[Obstacle, ...], half: tuple[float, float],
+                    least: float = MIN_PASSAGE) -> None:
+    """Every gap an obstacle leaves to a wall or another obstacle is 0 or at least ``least``."""
     def trap(gap: float) -> bool:
-        return 1e-9 < gap < MIN_PASSAGE
+        return 1e-9 < gap < least
 
     for i, o in enumerate(obstacles):
         (cx, cy), (ox, oy) = o.center, o.half_size
@@ -67,7 +71,7 @@ def _check_passages(obstacles: tuple[Obstacle, ...], half: tuple[float, float]) 
                 raise ValueError(
                     f"obstacle {i} leaves a {gap:.2f} m gap to the {wall} wall: too narrow for "
                     f"the pet to pass, wide enough to trap the ball; make it meet the wall (gap "
-                    f"0) or leave at least {MIN_PASSAGE} m")
+                    f"0) or leave at least {least:g} m")
         for j in range(i):
             (dx_, dy_), (px, py) = obstacles[j].center, obstacles[j].half_size
             gx, gy = abs(cx - dx_) - ox - px, abs(cy - dy_) - oy - py
@@ -75,7 +79,7 @@ def _check_passages(obstacles: tuple[Obstacle, ...], half: tuple[float, float]) 
             if trap(gap):
                 raise ValueError(
                     f"obstacles {j} and {i} leave a {gap:.2f} m gap between them: too narrow "
-                    f"for the pet to pass; make them meet or leave at least {MIN_PASSAGE} m")
+                    f"for the pet to pass; make them meet or leave at least {least:g} m")
 
 
 @dataclass(frozen=True)
@@ -90,6 +94,8 @@ class RoomSpec:
         pet_start: (x, y, heading) of the pet at the start; heading in rad, 0 faces +x.
         start_hunger: the hunger the pet starts with in this room's own start state (a scenario
             such as the blocked path starts hungry); None: the battery's configured charge.
+        scale: the room's lengths against the wheeled pet's (a larger body's room is the same
+            room scaled up: walls, docks, ball and skirting alike).
     """
 
     size: tuple[float, float] = (4.0, 4.0)
@@ -98,20 +104,23 @@ class RoomSpec:
     ball: tuple[float, float] = (0.0, 1.0)
     pet_start: tuple[float, float, float] = field(default=(0.0, 0.0, 0.0))
     start_hunger: float | None = None
+    scale: float = 1.0
 
     def __post_init__(self) -> None:
         if len(self.size) != 2 or min(self.size) <= 0:
             raise ValueError(f"room size {self.size} must be two lengths > 0 (m)")
         if not self.docks:
             raise ValueError("a room needs at least one dock; got docks=()")
-        half = (self.size[0] / 2, self.size[1] / 2)
+        if not self.scale > 0:
+            raise ValueError(f"room scale {self.scale} must be > 0")
+        half, k = (self.size[0] / 2, self.size[1] / 2), self.scale
         for i, dock in enumerate(self.docks):
-            _check_inside(f"dock {i}", dock, half, DOCK_RADIUS, self.size)
+            _check_inside(f"dock {i}", dock, half, DOCK_RADIUS * k, self.size)
         for i, obstacle in enumerate(self.obstacles):
             _check_inside(f"obstacle {i}", obstacle.center, half, 0.0, self.size)
-        _check_passages(self.obstacles, half)
-        _check_inside("ball", self.ball, half, BALL_RADIUS, self.size)
-        _check_inside("pet start", self.pet_start[:2], half, 0.12, self.size)
+        _check_passages(self.obstacles, half, MIN_PASSAGE * k)
+        _check_inside("ball", self.ball, half, BALL_RADIUS * k, self.size)
+        _check_inside("pet start", self.pet_start[:2], half, 0.12 * k, self.size)
 
 
 ROOM_VARIANTS: dict[str, RoomSpec] = {
@@ -139,3 +148,20 @@ def room_variant(name: str) -> RoomSpec:
     except KeyError:
         raise ValueError(
             f"unknown room variant {name!r}; valid: {', '.join(sorted(ROOM_VARIANTS))}") from None
+
+
+def random_start(spec: RoomSpec, rng: np.random.Generator) -> RoomSpec:
+    """The room with a seeded random start pose for the body and the ball, clear of the docks
+    and the walls (distances at the room's scale)."""
+    k = spec.scale
+    hx, hy = spec.size[0] / 2 - 0.35 * k, spec.size[1] / 2 - 0.35 * k
+    docks = np.array(spec.docks)
+    for _ in range(1000):
+        x, y = rng.uniform(-hx, hx), rng.uniform(-hy, hy)
+        bx, by = rng.uniform(-hx, hx), rng.uniform(0.0, hy)
+        clear = (np.hypot(*(docks - (x, y)).T).min() > 0.7 * k
+                 and math.hypot(bx - x, by - y) > 0.6 * k)
+        if clear and np.hypot(*(docks - (bx, by)).T).min() > 0.6 * k:
+            return dataclasses.replace(spec, ball=(float(bx), float(by)), pet_start=(
+                float(x), float(y), float(rng.uniform(-math.pi, math.pi))))
+    return spec

@@ -9,7 +9,8 @@ fault          what happens (at the start of the tick)
 ``dock_off``   the dock nearest the pet stops charging and its beacon (its odor) goes dark, for good
 ``ball_stuck`` the ball is pinned where it lies (its joint's damping makes it immovable), for good
 ``odor_noise`` a burst of sensor noise: every odor sample jitters by 0.05 (at least) for 20 ticks
-``wheel_slip`` the wheels' friction drops to a twentieth for 40 ticks (on the contacts too)
+``wheel_slip`` the wheels' friction drops to a twentieth for 40 ticks (on the contacts too); a
+               legged body's ``foot_slip``: its feet's
 =============  ===================================================================================
 """
 
@@ -26,26 +27,40 @@ SLIP, SLIP_TICKS = 0.05, 40
 PIN = 1e3  # N s/m (N m s/rad): the stuck ball's joint damping (the pet pushes with <= 2 N)
 
 
+def check_within(faults: Sequence[tuple[str, int]], ticks: int) -> None:
+    """A fault must come within the run (a body kind's ``check``)."""
+    from embodied_pet.errors import ConfigError
+
+    late = [f"{name}@{tick}" for name, tick in faults if tick >= ticks]
+    if late:
+        raise ConfigError(f"fault {late[0]} comes after the run's last tick ({ticks - 1}): "
+                          "give a tick below ticks")
+
+
 class Faults:
     """The faults of an episode, applied to a MujocoBody at their ticks.
 
     Args:
         body: the body (its physics, docks, odor noise are changed).
         faults: (name, tick) pairs.
+        slip, slip_geoms: the slip fault's name and the geoms whose friction drops.
+        flip_height: where ``flip`` lays the body on its side (its frame's height, m).
     """
 
-    def __init__(self, body: Any, faults: Sequence[tuple[str, int]]) -> None:
+    def __init__(self, body: Any, faults: Sequence[tuple[str, int]], slip: str = "wheel_slip",
+                 slip_geoms: Sequence[str] = ("left_wheel", "right_wheel"),
+                 flip_height: float = 0.15) -> None:
         self.body = body
+        self.slip, self.flip_height = slip, flip_height
         self.at: dict[int, list[str]] = {}
         for name, tick in faults:
-            self.at.setdefault(int(tick), []).append(name)
+            self.at.setdefault(int(tick), []).append("slip" if name == slip else name)
         m = body._m
-        self._wheels = [m.geom(n).id for n in ("left_wheel", "right_wheel")]
+        self._wheels = [m.geom(n).id for n in slip_geoms]
         # what a lasting fault changes, as it was before any fault: restored when the last ends
         self._original: dict[str, Any] = {
             "odor_noise": body.odor_noise,
-            "wheel_slip": (m.geom_friction[self._wheels].copy(),
-                           m.geom_priority[self._wheels].copy())}
+            "slip": (m.geom_friction[self._wheels].copy(), m.geom_priority[self._wheels].copy())}
         self._until: dict[str, int] = {}  # lasting fault -> the tick it ends at
 
     def before(self, tick: int) -> list[dict[str, Any]]:
@@ -57,8 +72,8 @@ class Faults:
             if tick >= end:
                 del self._until[name]
                 getattr(self, f"_end_{name}")()
-        return [{"fault": name, "detail": getattr(self, f"_{name}")(tick)}
-                for name in self.at.get(tick, [])]
+        return [{"fault": self.slip if name == "slip" else name,
+                 "detail": getattr(self, f"_{name}")(tick)} for name in self.at.get(tick, [])]
 
     def _last(self, name: str, tick: int, ticks: int) -> None:
         self._until[name] = max(self._until.get(name, 0), tick + ticks)
@@ -80,7 +95,7 @@ class Faults:
         q = b._pet_q
         half = heading / 2  # the heading, then 90 degrees about the pet's forward axis
         c, s, r = math.cos(half), math.sin(half), math.sqrt(0.5)
-        b._d.qpos[q:q + 7] = (x, y, 0.15, c * r, c * r, s * r, s * r)
+        b._d.qpos[q:q + 7] = (x, y, self.flip_height, c * r, c * r, s * r, s * r)
         b._d.qvel[b._pet_v:b._pet_v + 6] = 0.0
         return "tipped onto its side"
 
@@ -115,16 +130,17 @@ class Faults:
     def _end_odor_noise(self) -> None:
         self.body.odor_noise = self._original["odor_noise"]
 
-    def _wheel_slip(self, tick: int) -> str:
+    def _slip(self, tick: int) -> str:
         m, wheels = self.body._m, self._wheels
-        m.geom_friction[wheels] = self._original["wheel_slip"][0] * SLIP
+        m.geom_friction[wheels] = self._original["slip"][0] * SLIP
         # a contact takes the larger friction of two geoms of equal priority (the floor's):
-        # the wheels outrank the floor while they slip, so their own friction holds
+        # the slipping geoms outrank the floor while they slip, so their own friction holds
         m.geom_priority[wheels] = int(m.geom_priority.max()) + 1
-        self._last("wheel_slip", tick, SLIP_TICKS)
-        return f"the wheels' friction drops to {SLIP:g} of itself for {SLIP_TICKS} ticks"
+        self._last("slip", tick, SLIP_TICKS)
+        what = "wheels'" if self.slip == "wheel_slip" else "feet's"
+        return f"the {what} friction drops to {SLIP:g} of itself for {SLIP_TICKS} ticks"
 
-    def _end_wheel_slip(self) -> None:
-        m, (friction, priority) = self.body._m, self._original["wheel_slip"]
+    def _end_slip(self) -> None:
+        m, (friction, priority) = self.body._m, self._original["slip"]
         m.geom_friction[self._wheels] = friction
         m.geom_priority[self._wheels] = priority

@@ -1,0 +1,318 @@
+"""The dog: binds Table I's primitives to dm_control's suite quadruped in a room scaled to it.
+
+- p1/p7 (p9): the food (ball) odor sampled at three nose sites on the head end of the torso
+  (the wheeled pet's odor field, :mod:`~embodied_pet.bodies.arena.odor`); p2: the change of p1
+  over the last tick; p8: the direction its legs last carried it (proprioception: the torso
+  frame's odometry over the last walking tick; at the start, the torso's heading). The dog
+  walks any direction without turning first, so its motion, not its facing, is its heading.
+- p3..p6 initiate a world-axis component of the movement; at the tick the dog walks the composed
+  direction for one move of the gait (:class:`~embodied_pet.bodies.dog.walker.Walker`: a trot
+  of 1.5 s ending in a four-feet stance; a free move travels 0.43 m, the dog's grid cell),
+  holding its heading. An axis's Result is 0 when the dog made less than ``block_fraction`` of
+  a free move's progress along it (a wall, an obstacle, a dock's edge).
+- Eating and playing as the wheeled pet's: every nose site in a dock's charging zone, or the
+  ball's odor saturated at the nose on a tick the dog walks; the nose in a dock eats even with
+  the ball within reach (the dog's reach spans its front legs).
+- hunger = 1 - state of charge: the servos' positive mechanical work plus an idle drain, a
+  docked tick charging 0.1 (:mod:`~embodied_pet.bodies.arena.battery`).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from collections.abc import Callable
+from typing import Any
+
+import mujoco
+import numpy as np
+from dm_control import mjcf
+
+from embodied_pet.bodies.arena import odor, watchdog
+from embodied_pet.bodies.arena.battery import Battery
+from embodied_pet.bodies.arena.faults import Faults
+from embodied_pet.bodies.arena.models import RoomSpec, room_scene, scaled
+from embodied_pet.bodies.arena.rooms import random_start, room_variant
+from embodied_pet.bodies.contract import FigureGeometry, Folder, Reporter
+from embodied_pet.bodies.dog.quadruped import LEGS, attachment_prefix, dog_model, place_upright
+from embodied_pet.bodies.dog.settings import ROOM_SCALE, DogSettings
+from embodied_pet.bodies.dog.walker import TICK_SECONDS, Walker
+from embodied_pet.bodies.movement import Movement
+from embodied_pet.core.needs import Need
+from embodied_pet.core.outcomes import Amplitude, Result, Vector, change_of
+from embodied_pet.core.primitives import Primitive, bind
+from embodied_pet.skills.movement import PRIMITIVE_AXES as AXES
+from embodied_pet.skills.pet import PRIMITIVES
+
+_RESULTS = (Result(0), Result(1))
+FREE_MOVE = 0.427
+"""m a free move travels along its direction (scripts/probe_dog_gait.py: 0.427 ± 0.009)."""
+NOSES = {"nose_tip": (0.42, 0.0, 0.05), "nose_left": (0.3, 0.15, 0.05),
+         "nose_right": (0.3, -0.15, 0.05)}
+"""The nose sites on the torso's head end (its frame: +x ahead), a triangle for the gradient."""
+TIMESTEP = 0.005
+"""The suite quadruped's own timestep, which the gait was measured at."""
+
+
+class DogPhysics(mjcf.Physics):
+    """The room with the dog in it, with the accessors the watchdogs and faults read."""
+
+    def bind_dog(self, prefix: str) -> None:
+        m = self.model.ptr
+        self.walker = Walker(self, prefix)
+        self._torso = m.body(prefix + "torso").id
+        self._noses = [m.site(prefix + n).id for n in NOSES]
+        self._docks = np.array([self.named.data.site_xpos[f"dock_{i}_zone"][:2]
+                                for i in range(_count(m, "dock_{}_zone"))]).reshape(-1, 2)
+        self.dock_radius = float(m.site_size[m.site("dock_0_zone").id, 0])
+        self._warning_numbers = self.data.ptr.warning.number
+
+    def pet_pose(self) -> tuple[float, float, float]:
+        """(x, y, heading) of the torso."""
+        x, y, _, heading, _ = self.walker.pose()
+        return x, y, heading
+
+    def upright(self) -> float:
+        return self.walker.uprightness()
+
+    def nose_positions(self) -> np.ndarray:
+        return self.data.ptr.site_xpos[self._noses, :2]
+
+    def dock_positions(self) -> np.ndarray:
+        return self._docks.copy()
+
+    def warnings(self) -> list[str]:
+        return [mujoco.mjtWarning(i).name for i in np.flatnonzero(self._warning_numbers)]
+
+
+def _count(m: Any, pattern: str) -> int:
+    n = 0
+    while mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, pattern.format(n)) >= 0:
+        n += 1
+    return n
+
+
+def build_model(spec: RoomSpec) -> tuple[mjcf.RootElement, str]:
+    """The room for ``spec`` with the dog attached (a free joint on its frame, nose sites on its
+    torso); the dog's name prefix."""
+    root = room_scene(spec, TIMESTEP)
+    dog = dog_model()
+    for sensor in list(dog.sensor.all_children()):  # rays drawn over the video; unused
+        if sensor.tag == "rangefinder":
+            sensor.remove()
+    torso = dog.find("body", "torso")
+    torso.pos = [0.0, 0.0, 0.0]  # the free joint's position is the torso's (the watchdogs read it)
+    for name, pos in NOSES.items():
+        torso.add("site", name=name, pos=list(pos), size=[0.02], rgba=[0.2, 0.2, 0.2, 1])
+    frame = root.worldbody.attach(dog)
+    frame.add("freejoint")
+    return root, attachment_prefix(dog)
+
+
+class DogBody:
+    """The dog in its room.
+
+    Args:
+        settings: every parameter of the body (see :class:`DogSettings`).
+        seed: fixes the start pose, the ball position and the sensor noise.
+    """
+
+    extra_columns = ("ball_x", "ball_y", "soc", "upright")
+    need_names = ("hunger", "play")
+
+    def __init__(self, settings: DogSettings | None = None, seed: int = 0) -> None:
+        self.settings = s = settings or DogSettings()
+        self.rng = np.random.default_rng(seed)
+        spec = scaled(room_variant(s.room), ROOM_SCALE)
+        own_start = s.start == "room" or (s.start == "auto" and bool(spec.obstacles))
+        if not own_start:
+            spec = random_start(spec, self.rng)
+        self.spec = spec
+        self.mjcf_model, self.prefix = build_model(spec)
+        self.physics = DogPhysics.from_mjcf_model(self.mjcf_model)
+        m = self._m = self.physics.model.ptr
+        d = self._d = self.physics.data.ptr
+        x, y, heading = spec.pet_start
+        place_upright(self.physics, self.prefix, x, y, heading)
+        ball = m.joint("ball_root")
+        self._ball_q, self._ball_v = int(m.jnt_qposadr[ball.id]), int(m.jnt_dofadr[ball.id])
+        d.qpos[self._ball_q:self._ball_q + 2] = spec.ball
+        mujoco.mj_forward(m, d)
+        self.physics.bind_dog(self.prefix)
+        self.walker = self.physics.walker
+        self._pet_q, self._pet_v = self.walker.index.root_qpos, self.walker.index.root_qvel
+        self._warning_numbers = d.warning.number
+        servos = self.walker.index.servos
+        self._servos = servos
+        self._docks = [tuple(p) for p in self.physics.dock_positions().tolist()]
+        self._obstacles = odor.Obstacles(
+            [(o.center[0] - o.half_size[0], o.center[1] - o.half_size[1],
+              o.center[0] + o.half_size[0], o.center[1] + o.half_size[1])
+             for o in spec.obstacles], (spec.size[0] / 2, spec.size[1] / 2),
+            margin=0.0) if spec.obstacles else None
+        self._dock_routes = ([self._obstacles.routes(dk) for dk in self._docks]
+                             if self._obstacles is not None else [])
+        self.battery = Battery(s.battery)
+        if own_start and spec.start_hunger is not None:
+            self.battery.soc = 1.0 - spec.start_hunger
+        self.start_soc = self.battery.soc
+        self.needs = {"play": Need("play", s.initial_play)}
+        self.tick_count = 0
+        self.work_joules = 0.0  # the servos' positive work so far (for calibration)
+        self.activity = "idle"
+        self.odor_noise = s.odor_noise
+        self.report: Reporter | None = None
+        self._watcher: Callable[[], None] | None = None
+        self._movement = Movement()
+        self._results = {sym: _RESULTS[1] for sym in AXES}
+        self._faults = Faults(self, s.faults, slip="foot_slip",
+                              slip_geoms=[f"{self.prefix}toe_{leg}" for leg in LEGS],
+                              flip_height=0.4)
+        self.violations: list[watchdog.Violation] = []
+        self._motion: tuple[float, float] | None = None  # the last tick's walking direction
+        self._sense()
+        self._p2 = change_of(0.0)
+        functions: dict[str, Callable[[], object]] = {
+            "p1": lambda: self._p1, "p2": lambda: self._p2, "p7": lambda: self._p7,
+            "p8": lambda: self._p8, "p9": lambda: self._p9}
+        for sym in AXES:
+            functions[sym] = functools.partial(self._results.__getitem__, sym)
+        self.primitives: dict[str, Primitive] = bind(PRIMITIVES, functions,
+                                                     self._movement.initiators(AXES))
+
+    @classmethod
+    def from_config(cls, cfg: dict[str, Any]) -> DogBody:
+        return cls(DogSettings.from_dict(cfg["dog"]), seed=cfg["seed"])
+
+    # -- the Body protocol ------------------------------------------------------------------
+    def need(self, name: str) -> float:
+        return self.battery.hunger if name == "hunger" else self.needs[name].value
+
+    @property
+    def time(self) -> float:
+        return float(self._d.time)
+
+    @property
+    def tick_seconds(self) -> float:
+        return TICK_SECONDS
+
+    def watch_periods(self, watcher: Callable[[], None] | None) -> bool:
+        """Call ``watcher`` after every control period of the gait (frames inside the tick)."""
+        self._watcher = watcher
+        return True
+
+    def tick(self) -> None:
+        """Walk (or stand) for one tick, then charge, play, update needs and the senses."""
+        s = self.settings
+        for fault in self._faults.before(self.tick_count):
+            self._report("fault", fault)
+        cx, cy = self._movement.take()
+        if self.battery.soc <= 0.0:  # an empty battery moves nothing
+            for sym, (ax, ay) in AXES.items():
+                if (ax and ax == cx) or (ay and ay == cy):
+                    self._results[sym] = _RESULTS[0]
+            cx = cy = 0
+        x0, y0, _ = self.physics.pet_pose()
+        self._work = 0.0
+        moving = bool(cx or cy)
+        if moving:  # the head leads: it turns towards the direction it walks, as a dog does
+            self.walker.move((cx, cy), TICK_SECONDS, self._period, heading=math.atan2(cy, cx))
+        else:
+            self.walker.rest(TICK_SECONDS, self._period)
+        mujoco.mj_forward(self._m, self._d)  # the noses' positions at the tick's end
+        self._watch()
+        x1, y1, _ = self.physics.pet_pose()
+        expected = FREE_MOVE / (math.sqrt(2.0) if cx and cy else 1.0)
+        for sym, (ax, ay) in AXES.items():
+            if (ax and ax == cx) or (ay and ay == cy):
+                progress = (x1 - x0) * ax + (y1 - y0) * ay
+                self._results[sym] = _RESULTS[progress >= max(s.block_fraction * expected,
+                                                              s.min_expected_progress / 4)]
+        step = math.hypot(x1 - x0, y1 - y0)
+        if step > 0.05:  # proprioception: which way the legs carried it (the torso's odometry)
+            self._motion = ((x1 - x0) / step, (y1 - y0) / step)
+        previous = self._p1.value
+        self._sense()
+        # the nose in a dock eats, even with the ball within reach: the dog's reach spans its
+        # front legs (1 m), so a ball beside a dock would otherwise keep it from eating for good
+        docked = self._p1.value >= odor.MAX_ODOR
+        playing = moving and not docked and self._toy >= odor.MAX_ODOR
+        self.work_joules += self._work
+        self.battery.tick(self._work, 0.0, TICK_SECONDS, docked)
+        self.needs["play"].change(s.play_per_playing_tick if playing else s.play_per_idle_tick)
+        self._p2 = change_of(self._p1.value - previous, s.change_dead_band)
+        moved = math.hypot(x1 - x0, y1 - y0) > 0.05
+        self.activity = ("playing" if playing else "eating" if docked
+                         else "moving" if moved else "idle")
+        self.tick_count += 1
+
+    def _period(self) -> None:
+        """After each control period: the servos' positive work, then the video's watcher."""
+        d, a = self._d, self._servos
+        power = np.maximum(d.actuator_force[a] * d.actuator_velocity[a], 0.0).sum()
+        self._work += float(power) * self.walker.control_period
+        if self._watcher is not None:
+            self._watcher()
+
+    # -- state for the runner ---------------------------------------------------------------
+    def pose(self) -> tuple[float, float, float, float]:
+        x, y, yaw = self.physics.pet_pose()
+        return x, y, math.cos(yaw), math.sin(yaw)
+
+    def extras(self) -> tuple[float, float, float, float]:
+        b = self._ball_q
+        return (float(self._d.qpos[b]), float(self._d.qpos[b + 1]), self.battery.soc,
+                self.physics.upright())
+
+    def describe(self) -> dict[str, Any]:
+        sp = self.spec
+        return {"variant": self.settings.room, "size": list(sp.size), "scale": sp.scale,
+                "docks": [list(p) for p in sp.docks], "dock_radius": self.physics.dock_radius,
+                "obstacles": [{"center": list(o.center), "half_size": list(o.half_size)}
+                              for o in sp.obstacles],
+                "pet_start": list(sp.pet_start), "ball_start": list(sp.ball),
+                "start_soc": self.start_soc, "timestep": float(self._m.opt.timestep),
+                "mujoco": mujoco.__version__, "settings": self.settings.to_dict()}
+
+    def figure_geometry(self) -> FigureGeometry:
+        hx, hy = self.spec.size[0] / 2, self.spec.size[1] / 2
+        walls = [(o.center[0] - o.half_size[0], o.center[1] - o.half_size[1],
+                  2 * o.half_size[0], 2 * o.half_size[1]) for o in self.spec.obstacles]
+        return {"food": [(p[0], p[1]) for p in self.spec.docks], "extent": (-hx, hx, -hy, hy),
+                "cell": FREE_MOVE, "walls": walls}
+
+    def write_artifacts(self, folder: Folder) -> None:
+        """model.xml: the exact MJCF this run simulated (the quadruped read from dm_control)."""
+        folder.write_text("model.xml", self.mjcf_model.to_xml_string())
+
+    def close(self) -> None:
+        self.physics.free()
+
+    # -- internals --------------------------------------------------------------------------
+    def _sample(self, noses: list[list[float]], sources: list[tuple[float, float]],
+                reach: float, routes: list[list[float]]) -> tuple[list[float], list[float]]:
+        return odor.sample(noses, sources, reach, self.settings.odor_length, self.odor_noise,
+                           self.rng, self._obstacles, routes)
+
+    def _sense(self) -> None:
+        noses = self.physics.nose_positions().tolist()
+        _, _, yaw = self.physics.pet_pose()
+        heading = (math.cos(yaw), math.sin(yaw))
+        food, food_c = self._sample(noses, self._docks, self.physics.dock_radius,
+                                    self._dock_routes)
+        b = self._ball_q
+        ball_xy = (float(self._d.qpos[b]), float(self._d.qpos[b + 1]))
+        routes = [self._obstacles.routes(ball_xy)] if self._obstacles is not None else []
+        ball, ball_c = self._sample(noses, [ball_xy], self.settings.ball_reach, routes)
+        self._p1 = Amplitude(sum(food) / len(food))
+        self._toy = sum(ball) / len(ball)
+        self._p7 = Vector(*odor.direction(noses, food_c, heading))
+        self._p9 = Vector(*odor.direction(noses, ball_c, heading))
+        self._p8 = Vector(*(self._motion or heading))
+
+    def _report(self, kind: str, fields: dict[str, Any]) -> None:
+        if self.report is not None:
+            self.report(kind, fields)
+
+    def _watch(self) -> None:
+        watchdog.watch(self, self.settings.watchdog)

@@ -1,0 +1,98 @@
+"""The dog as a body: the paper's primitives walk it, its senses and battery, its room, the
+watchdogs, determinism. Short episodes (long ones belong in validate)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from embodied_pet import config, runner
+from embodied_pet.bodies.dog.body import FREE_MOVE, DogBody
+from embodied_pet.bodies.dog.settings import ROOM_SCALE, DogSettings
+from embodied_pet.errors import ConfigError
+
+
+@pytest.fixture(scope="module")
+def dog() -> DogBody:
+    return DogBody(DogSettings(start="room"), seed=0)
+
+
+def _walk(body: DogBody, axis: tuple[int, int], ticks: int) -> list[tuple[float, float]]:
+    out = []
+    for _ in range(ticks):
+        body._movement.initiate(axis)
+        body.tick()
+        out.append(body.physics.pet_pose()[:2])
+    return out
+
+
+def test_the_room_is_the_wheeled_pets_scaled_to_the_dog(dog):
+    assert dog.spec.size == (4.0 * ROOM_SCALE, 4.0 * ROOM_SCALE)
+    assert dog.physics.dock_radius == pytest.approx(0.3 * ROOM_SCALE)
+    assert dog.physics.upright() > 0.99 and dog.describe()["scale"] == ROOM_SCALE
+
+
+def test_a_motor_primitive_walks_the_dog_one_cell_along_its_axis():
+    body = DogBody(DogSettings(start="room"), seed=1)
+    x0, y0, _ = body.physics.pet_pose()
+    _, (x2, y2) = _walk(body, (1, 0), 2)
+    assert body._results["p3"].value == 1
+    assert x2 - x0 == pytest.approx(2 * FREE_MOVE, abs=0.12) and abs(y2 - y0) < 0.1
+    assert body.activity == "moving" and body.physics.upright() > 0.9
+    ((_, y3),) = _walk(body, (0, -1), 1)
+    assert -FREE_MOVE - 0.1 < y3 - y2 < -0.25  # turning its head round as it goes costs a little
+    p8 = body.primitives["p8"].read()
+    assert p8.y < -0.9 and abs(p8.x) < 0.35  # the way its legs carried it (bent by the turn)
+
+
+def test_walking_into_a_wall_is_result_0_and_the_dog_stays_upright():
+    body = DogBody(DogSettings(start="room"), seed=2)
+    half = body.spec.size[0] / 2
+    positions = _walk(body, (1, 0), 16)
+    assert body._results["p3"].value == 0  # the wall stops it
+    assert max(x for x, _ in positions) < half and body.physics.upright() > 0.8
+
+
+def test_a_move_costs_the_papers_hunger_and_standing_next_to_nothing():
+    body = DogBody(DogSettings(start="room"), seed=3)
+    before = body.need("hunger")
+    _walk(body, (1, 0), 3)  # along its heading: no turn
+    per_move = (body.need("hunger") - before) / 3
+    assert per_move == pytest.approx(0.01, abs=0.002)
+    rest = body.need("hunger")
+    body.tick()
+    assert body.need("hunger") - rest < 0.001
+
+
+def test_the_nose_in_a_dock_eats():
+    body = DogBody(DogSettings(start="room"), seed=4)
+    dx, dy = body.spec.docks[0]
+    # walk along x then y towards the dock, then a step further: the nose leads into it
+    for _ in range(40):
+        nose = body.physics.nose_positions().mean(axis=0).tolist()
+        if math.dist(nose, (dx, dy)) < 0.3:
+            break
+        ax = int(math.copysign(1, dx - nose[0])) if abs(dx - nose[0]) > 0.3 else 0
+        ay = int(math.copysign(1, dy - nose[1])) if ax == 0 else 0
+        _walk(body, (ax, ay), 1)
+    body.tick()
+    assert body.activity == "eating" and body._p1.value == pytest.approx(0.5)
+
+
+def test_one_seed_gives_the_same_episode_twice(tmp_path):
+    cfg = config.validate({**config.defaults(), "body": "dog", "ticks": 25, "seed": 5})
+    first, second = runner.simulate(cfg), runner.simulate(cfg)
+    assert first.table.to_csv() == second.table.to_csv()
+    rows = first.table.rows
+    assert min(r[first.table.columns.index("upright")] for r in rows) > 0.8
+
+
+@pytest.mark.parametrize("field,value,says", [
+    ("ball_reach", 1e6, "dog.ball_reach must be a number in (0, 5]"),
+    ("room", "attic", "dog.room must be one of"),
+    ("faults", [["wheel_slip", 3]], "foot_slip"),
+])
+def test_bad_settings_name_the_field(field, value, says):
+    with pytest.raises(ConfigError, match=says.replace("(", r"\(").replace("]", r"\]")):
+        DogSettings.from_dict({field: value})
