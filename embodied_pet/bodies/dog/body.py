@@ -19,7 +19,6 @@
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Callable
 from typing import Any
@@ -28,23 +27,17 @@ import mujoco
 import numpy as np
 from dm_control import mjcf
 
-from embodied_pet.bodies.arena import odor, watchdog
-from embodied_pet.bodies.arena.battery import Battery
+from embodied_pet.bodies.arena import odor
+from embodied_pet.bodies.arena.body import RESULTS, ArenaBody
 from embodied_pet.bodies.arena.faults import Faults
 from embodied_pet.bodies.arena.models import RoomSpec, room_scene, scaled
 from embodied_pet.bodies.arena.rooms import random_start, room_variant
-from embodied_pet.bodies.contract import FigureGeometry, Folder, Reporter
 from embodied_pet.bodies.dog.quadruped import LEGS, attachment_prefix, dog_model, place_upright
 from embodied_pet.bodies.dog.settings import ROOM_SCALE, DogSettings
 from embodied_pet.bodies.dog.walker import TICK_SECONDS, Walker
-from embodied_pet.bodies.movement import Movement
-from embodied_pet.core.needs import Need
-from embodied_pet.core.outcomes import Amplitude, Result, Vector, change_of
-from embodied_pet.core.primitives import Primitive, bind
+from embodied_pet.core.outcomes import Amplitude, Vector, change_of
 from embodied_pet.skills.movement import PRIMITIVE_AXES as AXES
-from embodied_pet.skills.pet import PRIMITIVES
 
-_RESULTS = (Result(0), Result(1))
 FREE_MOVE = 0.427
 """m a free move travels along its direction (scripts/probe_dog_gait.py: 0.427 ± 0.009)."""
 NOSES = {"nose_tip": (0.42, 0.0, 0.05), "nose_left": (0.3, 0.15, 0.05),
@@ -109,7 +102,7 @@ def build_model(spec: RoomSpec) -> tuple[mjcf.RootElement, str]:
     return root, attachment_prefix(dog)
 
 
-class DogBody:
+class DogBody(ArenaBody):
     """The dog in its room.
 
     Args:
@@ -117,8 +110,7 @@ class DogBody:
         seed: fixes the start pose, the ball position and the sensor noise.
     """
 
-    extra_columns = ("ball_x", "ball_y", "soc", "upright")
-    need_names = ("hunger", "play")
+    cell = FREE_MOVE
 
     def __init__(self, settings: DogSettings | None = None, seed: int = 0) -> None:
         self.settings = s = settings or DogSettings()
@@ -144,54 +136,24 @@ class DogBody:
         self._warning_numbers = d.warning.number
         servos = self.walker.index.servos
         self._servos = servos
-        self._docks = [tuple(p) for p in self.physics.dock_positions().tolist()]
-        self._obstacles = odor.Obstacles(
-            [(o.center[0] - o.half_size[0], o.center[1] - o.half_size[1],
-              o.center[0] + o.half_size[0], o.center[1] + o.half_size[1])
-             for o in spec.obstacles], (spec.size[0] / 2, spec.size[1] / 2),
-            margin=0.0) if spec.obstacles else None
-        self._dock_routes = ([self._obstacles.routes(dk) for dk in self._docks]
-                             if self._obstacles is not None else [])
-        self.battery = Battery(s.battery)
-        if own_start and spec.start_hunger is not None:
-            self.battery.soc = 1.0 - spec.start_hunger
-        self.start_soc = self.battery.soc
-        self.needs = {"play": Need("play", s.initial_play)}
-        self.tick_count = 0
+        self._odor_field(0.0)
+        self._start(s.battery, own_start, s.initial_play)
         self.work_joules = 0.0  # the servos' positive work so far (for calibration)
-        self.activity = "idle"
         self.odor_noise = s.odor_noise
-        self.report: Reporter | None = None
         self._watcher: Callable[[], None] | None = None
-        self._movement = Movement()
-        self._results = {sym: _RESULTS[1] for sym in AXES}
         self._faults = Faults(self, s.faults, slip="foot_slip",
                               slip_geoms=[f"{self.prefix}toe_{leg}" for leg in LEGS],
                               flip_height=0.4)
-        self.violations: list[watchdog.Violation] = []
         self._motion: tuple[float, float] | None = None  # the last tick's walking direction
         self._sense()
         self._p2 = change_of(0.0)
-        functions: dict[str, Callable[[], object]] = {
-            "p1": lambda: self._p1, "p2": lambda: self._p2, "p7": lambda: self._p7,
-            "p8": lambda: self._p8, "p9": lambda: self._p9}
-        for sym in AXES:
-            functions[sym] = functools.partial(self._results.__getitem__, sym)
-        self.primitives: dict[str, Primitive] = bind(PRIMITIVES, functions,
-                                                     self._movement.initiators(AXES))
+        self._bind()
 
     @classmethod
     def from_config(cls, cfg: dict[str, Any]) -> DogBody:
         return cls(DogSettings.from_dict(cfg["dog"]), seed=cfg["seed"])
 
     # -- the Body protocol ------------------------------------------------------------------
-    def need(self, name: str) -> float:
-        return self.battery.hunger if name == "hunger" else self.needs[name].value
-
-    @property
-    def time(self) -> float:
-        return float(self._d.time)
-
     @property
     def tick_seconds(self) -> float:
         return TICK_SECONDS
@@ -206,12 +168,7 @@ class DogBody:
         s = self.settings
         for fault in self._faults.before(self.tick_count):
             self._report("fault", fault)
-        cx, cy = self._movement.take()
-        if self.battery.soc <= 0.0:  # an empty battery moves nothing
-            for sym, (ax, ay) in AXES.items():
-                if (ax and ax == cx) or (ay and ay == cy):
-                    self._results[sym] = _RESULTS[0]
-            cx = cy = 0
+        cx, cy = self._movement_now()
         x0, y0, _ = self.physics.pet_pose()
         self._work = 0.0
         moving = bool(cx or cy)
@@ -226,7 +183,7 @@ class DogBody:
         for sym, (ax, ay) in AXES.items():
             if (ax and ax == cx) or (ay and ay == cy):
                 progress = (x1 - x0) * ax + (y1 - y0) * ay
-                self._results[sym] = _RESULTS[progress >= max(s.block_fraction * expected,
+                self._results[sym] = RESULTS[progress >= max(s.block_fraction * expected,
                                                               s.min_expected_progress / 4)]
         step = math.hypot(x1 - x0, y1 - y0)
         if step > 0.05:  # proprioception: which way the legs carried it (the torso's odometry)
@@ -265,35 +222,9 @@ class DogBody:
                 self.physics.upright())
 
     def describe(self) -> dict[str, Any]:
-        sp = self.spec
-        return {"variant": self.settings.room, "size": list(sp.size), "scale": sp.scale,
-                "docks": [list(p) for p in sp.docks], "dock_radius": self.physics.dock_radius,
-                "obstacles": [{"center": list(o.center), "half_size": list(o.half_size)}
-                              for o in sp.obstacles],
-                "pet_start": list(sp.pet_start), "ball_start": list(sp.ball),
-                "start_soc": self.start_soc, "timestep": float(self._m.opt.timestep),
-                "mujoco": mujoco.__version__, "settings": self.settings.to_dict()}
-
-    def figure_geometry(self) -> FigureGeometry:
-        hx, hy = self.spec.size[0] / 2, self.spec.size[1] / 2
-        walls = [(o.center[0] - o.half_size[0], o.center[1] - o.half_size[1],
-                  2 * o.half_size[0], 2 * o.half_size[1]) for o in self.spec.obstacles]
-        return {"food": [(p[0], p[1]) for p in self.spec.docks], "extent": (-hx, hx, -hy, hy),
-                "cell": FREE_MOVE, "walls": walls}
-
-    def write_artifacts(self, folder: Folder) -> None:
-        """model.xml: the exact MJCF this run simulated (the quadruped read from dm_control)."""
-        folder.write_text("model.xml", self.mjcf_model.to_xml_string())
-
-    def close(self) -> None:
-        self.physics.free()
+        return {**super().describe(), "scale": self.spec.scale}
 
     # -- internals --------------------------------------------------------------------------
-    def _sample(self, noses: list[list[float]], sources: list[tuple[float, float]],
-                reach: float, routes: list[list[float]]) -> tuple[list[float], list[float]]:
-        return odor.sample(noses, sources, reach, self.settings.odor_length, self.odor_noise,
-                           self.rng, self._obstacles, routes)
-
     def _sense(self) -> None:
         noses = self.physics.nose_positions().tolist()
         _, _, yaw = self.physics.pet_pose()
@@ -309,10 +240,3 @@ class DogBody:
         self._p7 = Vector(*odor.direction(noses, food_c, heading))
         self._p9 = Vector(*odor.direction(noses, ball_c, heading))
         self._p8 = Vector(*(self._motion or heading))
-
-    def _report(self, kind: str, fields: dict[str, Any]) -> None:
-        if self.report is not None:
-            self.report(kind, fields)
-
-    def _watch(self) -> None:
-        watchdog.watch(self, self.settings.watchdog)

@@ -25,7 +25,6 @@ the controller once per control period (``control_substeps`` physics steps).
 
 from __future__ import annotations
 
-import functools
 import math
 from collections.abc import Callable
 from typing import Any
@@ -33,37 +32,27 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from embodied_pet.bodies.arena import odor, watchdog
-from embodied_pet.bodies.arena.battery import Battery
+from embodied_pet.bodies.arena import odor
+from embodied_pet.bodies.arena.body import RESULTS, ArenaBody
 from embodied_pet.bodies.arena.faults import Faults
 from embodied_pet.bodies.arena.models import build_scene, room_variant
 from embodied_pet.bodies.arena.rooms import random_start
 from embodied_pet.bodies.arena.skirting import skirting_width
-from embodied_pet.bodies.contract import FigureGeometry, Folder, Reporter
-from embodied_pet.bodies.movement import Movement
 from embodied_pet.bodies.mujoco.controller import ControllerConfig, Drive, heading_of
 from embodied_pet.bodies.mujoco.physics import DriveLimits, PetPhysics
 from embodied_pet.bodies.mujoco.settings import MujocoSettings
-from embodied_pet.core.needs import Need
-from embodied_pet.core.outcomes import Amplitude, Result, Vector, change_of
-from embodied_pet.core.primitives import Primitive, bind
+from embodied_pet.core.outcomes import Amplitude, Vector, change_of
 from embodied_pet.errors import ConfigError
 from embodied_pet.skills.movement import PRIMITIVE_AXES as AXES
-from embodied_pet.skills.pet import PRIMITIVES
-
-_RESULTS = (Result(0), Result(1))
 
 
-class MujocoBody:
+class MujocoBody(ArenaBody):
     """The wheeled pet in its room.
 
     Args:
         settings: every parameter of the body (see :class:`MujocoSettings`).
         seed: fixes the start pose, the ball position and the sensor and drive noise.
     """
-
-    extra_columns = ("ball_x", "ball_y", "soc", "upright")
-    need_names = ("hunger", "play")
 
     def __init__(self, settings: MujocoSettings | None = None, seed: int = 0) -> None:
         self.settings = s = settings or MujocoSettings()
@@ -92,38 +81,14 @@ class MujocoBody:
         _check_drive(s.controller, self.physics.drive_speed_limits())
         self._controls = steps // s.control_substeps
         self._resolve(m)
-        self._docks = [tuple(p) for p in self.physics.dock_positions().tolist()]
-        self._obstacles = odor.Obstacles(
-            [(o.center[0] - o.half_size[0], o.center[1] - o.half_size[1],
-              o.center[0] + o.half_size[0], o.center[1] + o.half_size[1])
-             for o in spec.obstacles], (spec.size[0] / 2, spec.size[1] / 2),
-            margin=skirting_width()) if spec.obstacles and s.odor_flow == "around" else None
-        self._dock_routes = ([self._obstacles.routes(d) for d in self._docks]
-                             if self._obstacles is not None else [])
-
-        self.battery = Battery(s.battery)
-        if own_start and spec.start_hunger is not None:  # a scenario's start state wins
-            self.battery.soc = 1.0 - spec.start_hunger
-        self.start_soc = self.battery.soc
-        self.needs = {"play": Need("play", s.initial_play)}
-        self.tick_count = 0
+        self._odor_field(skirting_width() if s.odor_flow == "around" else None)
+        self._start(s.battery, own_start, s.initial_play)
         self.drive_joules = 0.0  # energy the drive has drawn so far (for calibration)
-        self.activity = "idle"
-        self._movement = Movement()
-        self._results = {sym: _RESULTS[1] for sym in AXES}
         self.odor_noise = s.odor_noise  # the sensor noise now (a fault may raise it for a while)
-        self.report: Reporter | None = None  # trace events
         self._faults = Faults(self, s.faults)
-        self.violations: list[watchdog.Violation] = []  # the watchdogs failing after this tick
         self._sense()
         self._p2 = change_of(0.0)
-        functions: dict[str, Callable[[], object]] = {
-            "p1": lambda: self._p1, "p2": lambda: self._p2, "p7": lambda: self._p7,
-            "p8": lambda: self._p8, "p9": lambda: self._p9}
-        for sym in AXES:
-            functions[sym] = functools.partial(self._results.__getitem__, sym)
-        initiators = self._movement.initiators(AXES)
-        self.primitives: dict[str, Primitive] = bind(PRIMITIVES, functions, initiators)
+        self._bind()
 
     def _resolve(self, m: mujoco.MjModel) -> None:
         """Index ranges the tick and the senses read, resolved by name once."""
@@ -142,14 +107,6 @@ class MujocoBody:
         return cls(MujocoSettings.from_dict(cfg["mujoco"]), seed=cfg["seed"])
 
     # -- the Body protocol ------------------------------------------------------------------
-    def need(self, name: str) -> float:
-        """hunger = 1 - state of charge; the other needs are kept here."""
-        return self.battery.hunger if name == "hunger" else self.needs[name].value
-
-    @property
-    def time(self) -> float:
-        return float(self._d.time)
-
     @property
     def tick_seconds(self) -> float:
         """Simulated seconds per tick."""
@@ -166,12 +123,7 @@ class MujocoBody:
         s = self.settings
         for fault in self._faults.before(self.tick_count):
             self._report("fault", fault)
-        cx, cy = self._movement.take()
-        if self.battery.soc <= 0.0:  # an empty battery drives nothing
-            for sym, (ax, ay) in AXES.items():
-                if (ax and ax == cx) or (ay and ay == cy):
-                    self._results[sym] = _RESULTS[0]
-            cx = cy = 0
+        cx, cy = self._movement_now()
         q = self._pet_q
         x0, y0 = self._d.qpos[q:q + 2].tolist()
         driving = bool(cx or cy)
@@ -187,7 +139,7 @@ class MujocoBody:
         least = s.min_expected_progress / (1.4142135623730951 if cx and cy else 1.0)  # per axis
         for sym, (ax, ay) in AXES.items():
             if (ax and ax == cx) or (ay and ay == cy):
-                self._results[sym] = _RESULTS[not self._blocked(
+                self._results[sym] = RESULTS[not self._blocked(
                     (ax, ay), (ex, ey, mx, my), pressed, least)]
         x1, y1 = self._d.qpos[q:q + 2].tolist()
         previous = self._p1.value
@@ -233,41 +185,7 @@ class MujocoBody:
         bx, by = self.physics.ball_position()
         return bx, by, self.battery.soc, self.physics.upright()
 
-    def describe(self) -> dict[str, Any]:
-        sp = self.spec
-        return {"variant": self.settings.room, "size": list(sp.size),
-                "docks": [list(p) for p in sp.docks], "dock_radius": self.physics.dock_radius,
-                "obstacles": [{"center": list(o.center), "half_size": list(o.half_size)}
-                              for o in sp.obstacles],
-                "pet_start": list(sp.pet_start), "ball_start": list(sp.ball),
-                "start_soc": self.start_soc,
-                "timestep": float(self._m.opt.timestep), "mujoco": mujoco.__version__,
-                "settings": self.settings.to_dict()}
-
-    def figure_geometry(self) -> FigureGeometry:
-        hx, hy = self.spec.size[0] / 2, self.spec.size[1] / 2
-        walls = [(o.center[0] - o.half_size[0], o.center[1] - o.half_size[1],
-                  2 * o.half_size[0], 2 * o.half_size[1]) for o in self.spec.obstacles]
-        return {"food": [(p[0], p[1]) for p in self.spec.docks], "extent": (-hx, hx, -hy, hy),
-                "cell": 0.25, "walls": walls}
-
-    def write_artifacts(self, folder: Folder) -> None:
-        """model.xml: the exact MJCF this run simulated."""
-        folder.write_text("model.xml", self.mjcf_model.to_xml_string())
-
-    def close(self) -> None:
-        """Free the GL contexts of the physics (made by a caller's ``physics.render()``)."""
-        self.physics.free()
-
     # -- internals --------------------------------------------------------------------------
-
-    def _sample(self, noses: list[list[float]], sources: list[tuple[float, float]],
-                reach: float, routes: list[list[float]]) -> tuple[list[float], list[float]]:
-        """(readings, concentrations) at the nose sites, with the sensor noise now (see
-        :func:`odor.sample`); ``routes``: each source's routes round the obstacles."""
-        return odor.sample(noses, sources, reach, self.settings.odor_length, self.odor_noise,
-                           self.rng, self._obstacles, routes)
-
     def _sense(self) -> None:
         noses = self.physics.nose_positions().tolist()
         q = self._pet_q
@@ -297,13 +215,6 @@ class MujocoBody:
         ball = self._ball_xy()
         return min(odor.odor(noses, [ball], self.settings.ball_reach, self.settings.odor_length,
                              self._obstacles, self._ball_routes(ball))) >= odor.MAX_ODOR
-
-    def _report(self, kind: str, fields: dict[str, Any]) -> None:
-        if self.report is not None:
-            self.report(kind, fields)
-
-    def _watch(self) -> None:
-        watchdog.watch(self, self.settings.watchdog)
 
 
 def _check_drive(c: ControllerConfig, limits: DriveLimits) -> None:
