@@ -8,7 +8,8 @@ A body written outside the package is a :class:`BodyKind` too, found with
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable, Mapping
+import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Generic, Protocol, Self, TypeVar
 
@@ -57,6 +58,31 @@ def check_fields(cls: type, data: Mapping[str, Any], section: str) -> None:
     unknown = sorted(set(data) - set(known))
     if unknown:
         raise ConfigError(f"unknown {section} fields {unknown}; valid fields: {sorted(known)}")
+
+
+def check_bounds(settings: object, section: str,
+                 bounds: Mapping[str, tuple[float, float, bool]]) -> None:
+    """Each number field of ``settings`` named in ``bounds`` (name -> (low, high, low
+    excluded)) lies in its range; a value outside is refused, never clipped."""
+    for name, (lo, hi, open_lo) in bounds.items():
+        v = getattr(settings, name)
+        ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+        if not ok or not (lo < v if open_lo else lo <= v) or v > hi:
+            raise ConfigError(f"{section}.{name} must be a number in {'(' if open_lo else '['}"
+                              f"{lo:g}, {hi:g}], got {v!r}")
+
+
+def check_faults(faults: object, section: str, names: Sequence[str]) -> None:
+    """``faults`` is a list of [name, tick] pairs with each name one of ``names``."""
+    if not isinstance(faults, (list, tuple)):
+        raise ConfigError(f"{section}.faults must be a list of [name, tick] pairs, e.g. "
+                          f"[[\"push\", 100]]; got {faults!r}")
+    for fault in faults:
+        ok = (isinstance(fault, (list, tuple)) and len(fault) == 2 and fault[0] in names
+              and isinstance(fault[1], int) and not isinstance(fault[1], bool) and fault[1] >= 0)
+        if not ok:
+            raise ConfigError(f"{section}.faults holds [name, tick] pairs with name one of "
+                              f"{list(names)} and tick >= 0; got {fault!r}")
 
 
 @dataclass(frozen=True)

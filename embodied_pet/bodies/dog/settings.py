@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -12,7 +11,7 @@ from embodied_pet.bodies.arena.battery import BatteryConfig
 from embodied_pet.bodies.arena.rooms import ROOM_VARIANTS
 from embodied_pet.bodies.arena.watchdog import WATCHDOGS
 from embodied_pet.bodies.dog.gait import TICK_SECONDS
-from embodied_pet.bodies.kind import check_fields
+from embodied_pet.bodies.kind import check_bounds, check_faults, check_fields
 from embodied_pet.errors import ConfigError, check_one_of
 
 ROOMS = tuple(ROOM_VARIANTS)
@@ -92,22 +91,8 @@ class DogSettings:
         check_one_of("dog.room", self.room, ROOMS)
         check_one_of("dog.start", self.start, STARTS)
         check_one_of("dog.watchdog", self.watchdog, WATCHDOGS)
-        for name, (lo, hi, open_lo) in BOUNDS.items():
-            v = getattr(self, name)
-            ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
-            if not ok or not (lo < v if open_lo else lo <= v) or v > hi:
-                raise ConfigError(f"dog.{name} must be a number in {'(' if open_lo else '['}"
-                                  f"{lo:g}, {hi:g}], got {v!r}")
-        if not isinstance(self.faults, (list, tuple)):
-            raise ConfigError(f"dog.faults must be a list of [name, tick] pairs, got "
-                              f"{self.faults!r}")
-        for fault in self.faults:
-            ok = (isinstance(fault, (list, tuple)) and len(fault) == 2 and fault[0] in DOG_FAULTS
-                  and isinstance(fault[1], int) and not isinstance(fault[1], bool)
-                  and fault[1] >= 0)
-            if not ok:
-                raise ConfigError(f"dog.faults holds [name, tick] pairs with name one of "
-                                  f"{list(DOG_FAULTS)} and tick >= 0; got {fault!r}")
+        check_bounds(self, "dog", BOUNDS)
+        check_faults(self.faults, "dog", DOG_FAULTS)
 
     @property
     def tick_seconds(self) -> float:

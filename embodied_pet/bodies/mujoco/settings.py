@@ -15,7 +15,7 @@ from embodied_pet.bodies.arena.battery import BatteryConfig
 from embodied_pet.bodies.arena.faults import FAULTS
 from embodied_pet.bodies.arena.rooms import ROOM_VARIANTS
 from embodied_pet.bodies.arena.watchdog import WATCHDOGS
-from embodied_pet.bodies.kind import check_fields
+from embodied_pet.bodies.kind import check_bounds, check_faults, check_fields
 from embodied_pet.bodies.mujoco.controller import ControllerConfig
 from embodied_pet.errors import ConfigError, check_one_of
 
@@ -104,22 +104,8 @@ class MujocoSettings:
         check_one_of("mujoco.start", self.start, STARTS)
         check_one_of("mujoco.odor_flow", self.odor_flow, ODOR_FLOWS)
         check_one_of("mujoco.watchdog", self.watchdog, WATCHDOGS)
-        if not isinstance(self.faults, (list, tuple)):
-            raise ConfigError(f"mujoco.faults must be a list of [name, tick] pairs, e.g. "
-                              f"[[\"push\", 100]]; got {self.faults!r}")
-        for fault in self.faults:
-            ok = (isinstance(fault, (list, tuple)) and len(fault) == 2 and fault[0] in FAULTS
-                  and isinstance(fault[1], int) and not isinstance(fault[1], bool)
-                  and fault[1] >= 0)
-            if not ok:
-                raise ConfigError(f"mujoco.faults holds [name, tick] pairs with name one of "
-                                  f"{list(FAULTS)} and tick >= 0; got {fault!r}")
-        for name, (lo, hi, open_lo) in BOUNDS.items():
-            v = getattr(self, name)
-            ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
-            if not ok or not (lo < v if open_lo else lo <= v) or v > hi:
-                raise ConfigError(f"mujoco.{name} must be a number in {'(' if open_lo else '['}"
-                                  f"{lo:g}, {hi:g}], got {v!r}")
+        check_faults(self.faults, "mujoco", FAULTS)
+        check_bounds(self, "mujoco", BOUNDS)
         substeps = self.control_substeps
         if not isinstance(substeps, int) or not 1 <= substeps <= MAX_CONTROL_SUBSTEPS:
             raise ConfigError(f"mujoco.control_substeps must be an integer in [1, "
