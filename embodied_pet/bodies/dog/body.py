@@ -7,7 +7,7 @@
   walks any direction without turning first, so its motion, not its facing, is its heading.
 - p3..p6 initiate a world-axis component of the movement; at the tick the dog walks the composed
   direction for one move of the gait (:class:`~embodied_pet.bodies.dog.walker.Walker`: a trot
-  of 1.5 s ending in a four-feet stance; a free move travels 0.43 m, the dog's grid cell),
+  of 1.5 s ending in a four-feet stance; a free move travels 0.54 m, the dog's grid cell),
   holding its heading. An axis's Result is 0 when the dog made less than ``block_fraction`` of
   a free move's progress along it (a wall, an obstacle, a dock's edge).
 - Eating and playing as the wheeled pet's: every nose site in a dock's charging zone, or the
@@ -32,14 +32,19 @@ from embodied_pet.bodies.arena.body import RESULTS, ArenaBody
 from embodied_pet.bodies.arena.faults import Faults
 from embodied_pet.bodies.arena.models import RoomSpec, room_scene, scaled
 from embodied_pet.bodies.arena.rooms import random_start, room_variant
+from embodied_pet.bodies.dog.gait import GaitParams
 from embodied_pet.bodies.dog.quadruped import LEGS, attachment_prefix, dog_model, place_upright
 from embodied_pet.bodies.dog.settings import ROOM_SCALE, DogSettings
 from embodied_pet.bodies.dog.walker import TICK_SECONDS, Walker
 from embodied_pet.core.outcomes import Amplitude, Vector, change_of
 from embodied_pet.skills.movement import PRIMITIVE_AXES as AXES
 
-FREE_MOVE = 0.427
-"""m a free move travels along its direction (scripts/probe_dog_gait.py: 0.427 ± 0.009)."""
+GAIT = GaitParams(speed=0.7)
+"""The dog's trot: the probe's gait (scripts/probe_dog_gait.py) at 0.7 m/s, so that a room's
+trips take fewer moves of the paper's cost."""
+FREE_MOVE = 0.542
+"""m a free move of :data:`GAIT` travels along its direction (0.542 ± 0.004 over 8 straight
+moves from two starts; the default gait's 0.5 m/s: 0.427 ± 0.009)."""
 NOSES = {"nose_tip": (0.42, 0.0, 0.05), "nose_left": (0.3, 0.15, 0.05),
          "nose_right": (0.3, -0.15, 0.05)}
 """The nose sites on the torso's head end (its frame: +x ahead), a triangle for the gradient."""
@@ -52,7 +57,7 @@ class DogPhysics(mjcf.Physics):
 
     def bind_dog(self, prefix: str) -> None:
         m = self.model.ptr
-        self.walker = Walker(self, prefix)
+        self.walker = Walker(self, prefix, GAIT)
         self._torso = m.body(prefix + "torso").id
         self._noses = [m.site(prefix + n).id for n in NOSES]
         self._docks = np.array([self.named.data.site_xpos[f"dock_{i}_zone"][:2]
@@ -125,7 +130,7 @@ class DogBody(ArenaBody):
         m = self._m = self.physics.model.ptr
         d = self._d = self.physics.data.ptr
         x, y, heading = spec.pet_start
-        place_upright(self.physics, self.prefix, x, y, heading)
+        place_upright(self.physics, self.prefix, x, y, heading, GAIT)
         ball = m.joint("ball_root")
         self._ball_q, self._ball_v = int(m.jnt_qposadr[ball.id]), int(m.jnt_dofadr[ball.id])
         d.qpos[self._ball_q:self._ball_q + 2] = spec.ball

@@ -39,16 +39,16 @@ BOUNDS: dict[str, tuple[float, float, bool]] = {
 
 
 def _dog_battery() -> BatteryConfig:
-    """The battery calibrated for the dog's servos: one free move (0.43 m, the dog's cell)
+    """The battery calibrated for the dog's servos: one free move (0.54 m, the dog's cell)
     draws 0.01 of charge, the paper's cost per movement step."""
     return BatteryConfig(soc_per_joule=DOG_SOC_PER_JOULE, drive_loss_per_metre=0.0,
                          idle_drain_per_s=0.0004 / 1.5 * 0.5, charge_per_tick=0.1)
 
 
-DOG_SOC_PER_JOULE = 5.5e-6
-"""State of charge per joule of the servos' positive mechanical work: a free move does 1,773 ±
-19 J of it (12 moves along the four axes, seed 1), so one costs 0.0098 with the idle drain 0.0002
-per tick the wheeled pet also has; standing does next to none."""
+DOG_SOC_PER_JOULE = 3.68e-6
+"""State of charge per joule of the servos' positive mechanical work: a free move does 2,661 ±
+2 J of it (8 straight moves from two starts), so one costs 0.0098 with the idle drain 0.0002 per
+tick the wheeled pet also has; standing does next to none."""
 
 
 @dataclass(frozen=True)
