@@ -4,7 +4,7 @@ Prints (1) the drive's energy per metre driving straight at cruise speed (after 
 the energy per metre and the state of charge per grid cell (0.25 m) of the pet's displacement in
 default episodes, over all ticks and over the ticks of movement only, and (3) the
 ``soc_per_joule`` that makes one cell cost 0.01, from each figure. The
-battery model and its constants are documented in ``embodied_pet/bodies/mujoco/battery.py``.
+battery model and its constants are documented in ``embodied_pet/bodies/arena/battery.py``.
 Usage: python scripts/calibrate_battery.py [--ticks N] [--seeds 0 1 2] [--record]
 """
 
