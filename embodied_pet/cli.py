@@ -269,9 +269,7 @@ def _explain(args: argparse.Namespace) -> int:
 
 def _library(args: argparse.Namespace) -> str:
     """``--library``, or the default library when it is not given (never when it is empty)."""
-    if args.library is not None and not args.library.strip():
-        raise ConfigError(f"--library {args.library!r} names nothing; give 'module:attr' or "
-                          "'path/to/file.py:attr', or leave --library out for the paper's pet")
+    config_mod.refuse_empty("--library", args.library)
     return args.library or config_mod.DEFAULT_LIBRARY
 
 

@@ -296,20 +296,17 @@ def measure(name: str) -> None:
 
 def rewritten(text: str) -> str:
     """``text`` with every figure block and every inline value made anew."""
-    def block(m: re.Match[str]) -> str:
-        name = m.group(2)
-        if name not in FIGURES:
-            raise SystemExit(f"readme_figures: README.md names an unknown figure {name!r}; "
-                             f"figures: {sorted(FIGURES)}")
-        return f"{m.group(1)}{FIGURES[name]()}\n{m.group(3)}"
+    def filler(makers: dict[str, Callable[[], str]], kind: str,
+               end: str) -> Callable[[re.Match[str]], str]:
+        def fill(m: re.Match[str]) -> str:
+            name = m.group(2)
+            if name not in makers:
+                raise SystemExit(f"readme_figures: README.md names an unknown {kind} {name!r}; "
+                                 f"{kind}s: {sorted(makers)}")
+            return f"{m.group(1)}{makers[name]()}{end}{m.group(3)}"
+        return fill
 
-    def value(m: re.Match[str]) -> str:
-        name = m.group(2)
-        if name not in VALUES:
-            raise SystemExit(f"readme_figures: README.md names an unknown value {name!r}; "
-                             f"values: {sorted(VALUES)}")
-        return f"{m.group(1)}{VALUES[name]()}{m.group(3)}"
-
+    block, value = filler(FIGURES, "figure", "\n"), filler(VALUES, "value", "")
     return VALUE.sub(value, BLOCK.sub(block, text))
 
 

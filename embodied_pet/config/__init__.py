@@ -14,7 +14,7 @@ A bad value raises :class:`ConfigError` naming the field and the allowed values.
 """
 
 from embodied_pet.bodies.contract import QUALITIES
-from embodied_pet.config.files import load, merge, read, resolve
+from embodied_pet.config.files import load, merge, read, refuse_empty, resolve
 from embodied_pet.config.options import Options, pair_config, run_config
 from embodied_pet.config.record import (
     GL_BACKENDS,
@@ -47,6 +47,7 @@ __all__ = [
     "DEFAULTS", "DEFAULT_LIBRARY", "GL_BACKENDS", "MAX_FPS", "MAX_SEED", "MAX_SIZE", "MAX_SPEED",
     "MAX_TICKS", "MIN_FPS", "MIN_SIZE", "MIN_SPEED", "QUALITIES", "TRACE_MODES", "ConfigError",
     "Options", "RecordSettings", "RunConfig", "arbiter_fields", "body_kind", "defaults",
-    "for_body", "library", "load", "load_library", "merge", "pair_config", "read", "resolve",
+    "for_body", "library", "load", "load_library", "merge", "pair_config", "read",
+    "refuse_empty", "resolve",
     "run_config", "typed", "validate",
 ]

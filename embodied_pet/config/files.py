@@ -74,6 +74,13 @@ def load(path: str | Path, library_name: str | None = None) -> dict[str, Any]:
     return resolve(read(path), library_name)
 
 
+def refuse_empty(flag: str, given: object) -> None:
+    """A plug-in name that is given must name something: ``--library ''`` is no default."""
+    if given is not None and not str(given).strip():
+        raise ConfigError(f"{flag} {given!r} names nothing; give 'module:attr' or "
+                          f"'path/to/file.py:attr', or leave {flag} out for the default")
+
+
 def resolve(config: Mapping[str, Any] | str | Path | None = None,
             library_name: str | None = None, body: str | None = None) -> dict[str, Any]:
     """A configuration (not yet validated): the defaults of its step library and body, then
@@ -87,10 +94,8 @@ def resolve(config: Mapping[str, Any] | str | Path | None = None,
     Raises:
         ConfigError: an unknown library, body or field.
     """
-    for flag, given in (("--library", library_name), ("--body", body)):
-        if given is not None and not str(given).strip():
-            raise ConfigError(f"{flag} {given!r} names nothing; give 'module:attr' or "
-                              f"'path/to/file.py:attr', or leave {flag} out for the default")
+    refuse_empty("--library", library_name)
+    refuse_empty("--body", body)
     if isinstance(config, (str, Path)):
         config = read(config)
     data = dict(config or {})

@@ -20,6 +20,8 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
+from embodied_pet.errors import ConfigError
+
 FAULTS = ("push", "flip", "nan", "dock_off", "ball_stuck", "odor_noise", "wheel_slip")
 PUSH_SPEED, PUSH_SPIN = 1.5, 6.0  # m/s, rad/s
 NOISE, NOISE_TICKS = 0.05, 20
@@ -29,8 +31,6 @@ PIN = 1e3  # N s/m (N m s/rad): the stuck ball's joint damping (the pet pushes w
 
 def check_within(faults: Sequence[tuple[str, int]], ticks: int) -> None:
     """A fault must come within the run (a body kind's ``check``)."""
-    from embodied_pet.errors import ConfigError
-
     late = [f"{name}@{tick}" for name, tick in faults if tick >= ticks]
     if late:
         raise ConfigError(f"fault {late[0]} comes after the run's last tick ({ticks - 1}): "
