@@ -141,7 +141,8 @@ def parser() -> argparse.ArgumentParser:
     explain.add_argument("--library", help=LIBRARY_HELP)
     _add_debug(explain)
     _add_compare_options(sub.add_parser(
-        "compare", help="run one step library on two bodies and write a side-by-side video"))
+        "compare", help="run one step library on two to four bodies and write a side-by-side "
+                        "video"))
     _add_validate_options(sub.add_parser(
         "validate", help="run a step library on many bodies, rooms and seeds; write metrics, "
                          "parity and a report; exit 1 if a criterion fails"))
@@ -150,7 +151,7 @@ def parser() -> argparse.ArgumentParser:
 
 def _add_compare_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--bodies", default=",".join(registry.DEFAULT_BODIES),
-                   help=f"the two bodies, left and right, comma-separated: {_bodies_help()} "
+                   help=f"two to four bodies, left to right, comma-separated: {_bodies_help()} "
                         f"(default {','.join(registry.DEFAULT_BODIES)})")
     _add_common(p, 600, "default 600")
     p.add_argument("--seed", type=int, help="random seed (default 0)")
@@ -282,9 +283,12 @@ def _compare(args: argparse.Namespace) -> int:
     kinds = [config_mod.body_kind(c) for c in configs]
     _select_gl(cfg, kinds)
     w, h = cfg["record"]["size"]
-    if 2 * w > config_mod.MAX_SIZE[0]:
-        raise ConfigError(f"--size {w}x{h} makes a compare video {2 * w} pixels wide; each "
-                          f"panel may be at most {config_mod.MAX_SIZE[0] // 2} wide (e.g. 640x480)")
+    n = len(configs)
+    if n * w > config_mod.MAX_SIZE[0]:
+        raise ConfigError(f"--size {w}x{h} makes a compare video of {n} panels {n * w} pixels "
+                          f"wide; each panel may be at most {config_mod.MAX_SIZE[0] // n} wide "
+                          f"(e.g. {config_mod.MAX_SIZE[0] // n // 16 * 16}x"
+                          f"{config_mod.MAX_SIZE[0] // n // 16 * 12})")
     names = [k.name for k in kinds]
     bar = _Progress(args.quiet, "tick", " + ".join(names), cfg["ticks"])
     try:
@@ -292,7 +296,7 @@ def _compare(args: argparse.Namespace) -> int:
     finally:
         bar.close()
     print(f"side-by-side video: {out / 'compare.mp4'} (episodes in "
-          f"{' and '.join(str(out / n) for n in names)})")
+          f"{', '.join(str(out / n) for n in names)})")
     return 0
 
 

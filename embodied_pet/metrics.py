@@ -33,7 +33,8 @@ CELL_SPAN = 2
 """Activity places are counted in squares of two cells (0.5 m for the MuJoCo pet)."""
 
 CORNER_REACH = 0.4
-"""A ball within this distance (m) of two walls of the room is in a corner."""
+"""A ball within this distance (m) of two walls of the room is in a corner, unless the room
+(the body's ``describe()``) gives its ``body_length``: then within one body length."""
 
 
 @dataclass(frozen=True)
@@ -97,6 +98,8 @@ def episode_metrics(rows: Sequence[Row], events: Sequence[Event], room: Mapping[
     for need in dict.fromkeys(p.need for p in processes):
         out[f"{need}.max"] = max((float(r[need]) for r in rows), default=math.nan)
     out["longest_idle"] = _longest(not a for a in active_any)
+    if rows and "upright" in rows[0]:  # a body that can tip over: its lowest uprightness
+        out["upright.min"] = min(float(r["upright"]) for r in rows)
     out.update(_places(rows, room, processes))
     per_100 = 100.0 / ticks if ticks else math.nan
     kinds = Counter(e["kind"] for e in events)
@@ -123,7 +126,8 @@ def _places(rows: Sequence[Row], room: Mapping[str, Any],
         out[f"{p.activity}.top_place_share"] = _ratio(max(cells.values(), default=0), total)
     size = room.get("size")
     if rows and "ball_x" in rows[0] and size:
-        hx, hy = size[0] / 2 - CORNER_REACH, size[1] / 2 - CORNER_REACH
+        reach = float(room.get("body_length", CORNER_REACH))
+        hx, hy = size[0] / 2 - reach, size[1] / 2 - reach
         corner = sum(abs(float(r["ball_x"])) > hx and abs(float(r["ball_y"])) > hy for r in rows)
         out["ball.corner_share"] = _ratio(corner, len(rows))
     return out

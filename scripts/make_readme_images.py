@@ -1,6 +1,7 @@
-"""Regenerates the README's images (docs/images/): the paper's figures of a grid run and of a
-MuJoCo run, a frame of the side-by-side video of both bodies, and a screenshot of a validation
-report (headless Chromium: ``apt-get install -y chromium``; skipped when it is missing).
+"""Regenerates the README's images (docs/images/): the paper's figures of a grid run, a MuJoCo
+run and a dog run, a frame of the side-by-side video of the three bodies, and a screenshot of a
+validation report (headless Chromium: ``apt-get install -y chromium``; skipped when it is
+missing).
 
 Usage: python scripts/make_readme_images.py [--ticks 2000] [--seeds 0-3]
 """
@@ -21,6 +22,7 @@ from embodied_pet import config, gl, runner
 from embodied_pet.validate import parse_seeds, validate
 
 IMAGES = Path(__file__).resolve().parent.parent / "docs" / "images"
+BODIES = ("grid", "mujoco", "dog")
 
 
 def save_frame(video: Path, png: Path, index: int) -> None:
@@ -60,8 +62,8 @@ def main() -> None:
     from embodied_pet.runner.pair import compare
 
     with tempfile.TemporaryDirectory() as tmp:
-        for body in ("grid", "mujoco"):
-            cfg = config.defaults()
+        for body in BODIES:
+            cfg = config.for_body(config.defaults(), body)
             cfg.update(body=body, ticks=args.ticks)
             cfg["record"].update(video=False, rerun=False)
             cfg = config.validate(cfg)
@@ -70,7 +72,7 @@ def main() -> None:
             shutil.copy(out / "fig4_needs.png", IMAGES / f"fig4_{body}.png")
             shutil.copy(out / "fig5_occurrences.png", IMAGES / f"fig5_{body}.png")
         cfg = config.validate({**config.defaults(), "ticks": 120})
-        folder = compare(cfg, Path(tmp) / "compare")
+        folder = compare(cfg, Path(tmp) / "compare", bodies=BODIES)
         save_frame(folder / "compare.mp4", IMAGES / "frame.png", index=120)
         report = Path(tmp) / "validation"
         validate(bodies=("grid", "mujoco"), seeds=parse_seeds(args.seeds), ticks=args.ticks,

@@ -220,10 +220,11 @@ def test_a_camera_is_the_mujoco_pets_and_the_grid_which_has_none_ignores_it(tmp_
     assert grid.returncode == 0, grid.stderr  # as before: a grid run's config.json says overview
 
 
-def test_compare_puts_exactly_two_different_bodies_side_by_side(tmp_path):
-    for bodies in ("grid,mujoco,grid", "grid", "grid,grid"):
+def test_compare_puts_two_to_four_different_bodies_side_by_side(tmp_path):
+    for bodies in ("grid,mujoco,grid", "grid", "grid,grid", "grid,mujoco,dog,examples/disc,grid"):
         res = cli("compare", "--bodies", bodies, "--ticks", "5", "--out", str(tmp_path / "c"))
-        assert res.returncode == 2 and "two different bodies" in res.stderr, (bodies, res.stderr)
+        assert res.returncode == 2 and "two to 4 different bodies" in res.stderr, (bodies,
+                                                                                  res.stderr)
     both = cli("compare", "--room", "wall", "--layout", "open", "--ticks", "5", "--out",
                str(tmp_path / "c"))
     assert both.returncode == 2 and "as --room or as --layout, not both" in both.stderr

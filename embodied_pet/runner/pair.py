@@ -1,11 +1,11 @@
-"""The same step library on two bodies, side by side in one video, time-aligned by tick.
+"""The same step library on two to four bodies, side by side in one video, aligned by tick.
 
 ``embodied-pet compare`` steps an episode of the same library and seed on each body together,
-tick for tick, and writes ``compare.mp4``: the first body's panel on the left (the grid pet by
-default), the second's on the right (the MuJoCo pet), each with its overlay (needs, process, the
-process's steps with the running ones bright, why). When both bodies run the same process the
-two step rows list the same steps: a viewer sees the very same step objects take turns on both
-bodies. Each body's episode files go to a folder named after the body, beside the video.
+tick for tick, and writes ``compare.mp4``: one panel per body, left to right in the order given
+(by default the grid pet, then the MuJoCo pet), each with its overlay (needs, process, the
+process's steps with the running ones bright, why). When the bodies run the same process their
+step rows list the same steps: a viewer sees the very same step objects take turns on every
+body. Each body's episode files go to a folder named after the body, beside the video.
 """
 
 from __future__ import annotations
@@ -30,6 +30,8 @@ from embodied_pet.runner.folder import RunFolder
 from embodied_pet.runner.runs import write_artifacts
 
 VIDEO_NAME = "compare.mp4"
+MAX_PANELS = 4
+"""The most bodies one compare video shows (each panel is a full video frame wide)."""
 
 
 class _Subfolder:
@@ -52,15 +54,17 @@ class _Subfolder:
 
 
 def body_configs(cfg: dict[str, Any], bodies: Sequence[str]) -> list[dict[str, Any]]:
-    """``cfg`` for each of two bodies (its section added where ``cfg`` has none), validated.
+    """``cfg`` for each body (its section added where ``cfg`` has none), validated.
 
     Raises:
-        ConfigError: not two bodies, two of one name, or a field the body refuses.
+        ConfigError: fewer than two or more than :data:`MAX_PANELS` bodies, one named twice, or
+            a field a body refuses.
     """
     pairs = registry.get_all(bodies)
-    if len(bodies) != 2 or len(pairs) != 2:
-        raise ConfigError(f"compare puts two different bodies side by side, got {list(bodies)}: "
-                          "give two, e.g. grid,mujoco")
+    if not 2 <= len(bodies) <= MAX_PANELS or len(pairs) != len(bodies):
+        raise ConfigError(f"compare puts two to {MAX_PANELS} different bodies side by side, got "
+                          f"{list(bodies)}: give them comma-separated, e.g. grid,mujoco or "
+                          "grid,mujoco,dog")
     out = []
     for spec, kind in pairs:
         bcfg = config_mod.for_body(cfg, spec)
@@ -73,29 +77,30 @@ def body_configs(cfg: dict[str, Any], bodies: Sequence[str]) -> list[dict[str, A
 def compare(cfg: dict[str, Any], out: str | Path, size: tuple[int, int] = (640, 480),
             progress: Callable[[int], None] | None = None,
             bodies: Sequence[str] = registry.DEFAULT_BODIES) -> Path:
-    """Run the configuration on two bodies and write the side-by-side video into ``out``.
+    """Run the configuration on each body and write the side-by-side video into ``out``.
 
-    Both episodes take tick ``t`` before a frame of tick ``t`` is drawn. The video's clock runs
-    on the time of the body with control periods (the MuJoCo pet; else the second body): with a
-    playback speed the frames fall inside its ticks, at its control periods, and the other body
-    is drawn the same part of the way along its move, so the panels stay aligned by tick.
+    Every episode takes tick ``t`` before a frame of tick ``t`` is drawn. The video's clock runs
+    on the time of the last body with control periods (the MuJoCo pet, the dog; else the last
+    body): with a playback speed the frames fall inside its ticks, at its control periods, and
+    the other bodies are drawn the same part of the way along their moves, so the panels stay
+    aligned by tick.
 
     Args:
         cfg: a validated configuration (its ``body`` is ignored; ``record`` gives the fps, the
             speed or the ticks per frame, the stretch of ticks, the camera, quality).
         out: the folder to write (atomically, like a run folder).
-        size: (width, height) of each panel; the video is twice as wide.
+        size: (width, height) of each panel; the video is as many panels wide as bodies.
         progress: called with the ticks done after each tick.
-        bodies: the two bodies, left and right: registered names or plug-ins.
+        bodies: two to :data:`MAX_PANELS` bodies, left to right: registered names or plug-ins.
 
     Returns:
         The folder written.
 
     Raises:
-        ConfigError: not two bodies, or a body without a view.
+        ConfigError: fewer than two or too many bodies, or a body without a view.
     """
     configs = body_configs(cfg, bodies)
-    rec = config_mod.typed(configs[0]).record  # what both share
+    rec = config_mod.typed(configs[0]).record  # what all share
     clock = FrameClock(rec.fps, rec.video_every, rec.speed, rec.video_ticks)
     with RunFolder(out) as folder:
         sinks = []
@@ -115,26 +120,28 @@ def compare(cfg: dict[str, Any], out: str | Path, size: tuple[int, int] = (640, 
             hold = HOLD_SECONDS * clock.ticks_per_video_second(length)
             panels = [Panel(ep, size, ep.run.camera, rec.quality, hold_ticks=hold, chain=True)
                       for ep, _ in episodes]
-            writer = VideoWriter(folder.file(VIDEO_NAME), (2 * size[0], size[1]), rec.fps)
+            writer = VideoWriter(folder.file(VIDEO_NAME), (len(panels) * size[0], size[1]),
+                                 rec.fps)
             poster = (clock.frames(cfg["ticks"], length) // 2, Path(folder.file(POSTER_NAME)))
             start = [clocked.body.time]
 
             def draw(tick: int, parts: list[float]) -> None:
                 for part in parts:
-                    (left, hud_l), (right, hud_r) = (p.picture(tick, part) for p in panels)
+                    pictures = [p.picture(tick, part) for p in panels]
                     save = writer.frames == poster[0]  # type: ignore[union-attr]
 
-                    def finish(image: np.ndarray, a: HudState | None = hud_l,
-                               b: HudState | None = hud_r, save: bool = save) -> None:
+                    def finish(image: np.ndarray,
+                               huds: list[HudState | None] = [h for _, h in pictures],  # noqa: B006
+                               save: bool = save) -> None:
                         # in the encoder thread
-                        if a is not None:
-                            draw_hud(image[:, :size[0]], a)
-                        if b is not None:
-                            draw_hud(image[:, size[0]:], b)
+                        for i, hud in enumerate(huds):
+                            if hud is not None:
+                                draw_hud(image[:, i * size[0]:(i + 1) * size[0]], hud)
                         if save:
                             write_png(image, poster[1])
 
-                    writer.write(np.hstack([left, right]), finish)  # type: ignore[union-attr]
+                    writer.write(np.hstack([f for f, _ in pictures]),  # type: ignore[union-attr]
+                                 finish)
 
             if clock.speed is not None:
                 clocked.body.watch_periods(lambda: draw(

@@ -22,7 +22,7 @@ def make(body: str = "grid", **kwargs) -> gymnasium.Env:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("body", ["grid", "mujoco"])
+@pytest.mark.parametrize("body", ["grid", "mujoco", "dog"])
 def test_gymnasiums_env_checker_passes_wrapped_and_unwrapped(body: str) -> None:
     env = make(body, ticks=50, render_mode="rgb_array")
     with warnings.catch_warnings(record=True) as caught:
@@ -35,7 +35,7 @@ def test_gymnasiums_env_checker_passes_wrapped_and_unwrapped(body: str) -> None:
     env.close()
 
 
-@pytest.mark.parametrize("body", ["grid", "mujoco"])
+@pytest.mark.parametrize("body", ["grid", "mujoco", "dog"])
 def test_the_same_seed_gives_the_same_observations_rewards_and_frames(body: str) -> None:
     env = make(body, pixels=True, render_mode="rgb_array", size=(160, 128))
     actions = np.random.default_rng(7).integers(9, size=15)

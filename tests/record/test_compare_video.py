@@ -50,3 +50,13 @@ def test_panels_list_the_same_steps_whenever_both_bodies_run_the_same_process():
             same += 1
             assert g.chain == m.chain and g.chain[0] in ("S0", "S4")
     assert same > 100
+
+
+def test_three_bodies_make_three_panels_each_its_own_episode(tmp_path):
+    cfg = config.validate({**config.defaults(), "ticks": 4, "seed": 2})
+    out = compare(cfg, tmp_path / "three", size=(160, 128), bodies=("grid", "mujoco", "dog"))
+    meta = next(imageio_ffmpeg.read_frames(str(out / "compare.mp4")))
+    assert tuple(meta["size"]) == (480, 128)
+    for body in ("grid", "mujoco", "dog"):
+        single = runner.simulate(config.validate(config.for_body({**cfg, "body": body}, body)))
+        assert (out / body / "episode.csv").read_text() == single.table.to_csv()

@@ -260,8 +260,14 @@ def room_scene(spec: RoomSpec, timestep: float) -> mjcf.RootElement:
 
 
 def _scale_lengths(root: mjcf.RootElement, k: float) -> None:
-    """Every length in the room ``root`` multiplied by ``k``: positions, sizes, mesh vertices;
-    an explicit mass by ``k`` cubed (the same material, a larger body)."""
+    """Every length in the room ``root`` multiplied by ``k``: positions, sizes, mesh vertices,
+    the torsional and rolling friction (lengths in MuJoCo: the same coefficient of rolling
+    resistance for a larger ball); an explicit mass by ``k`` cubed (the same material)."""
+    for element in root.find_all("default") + root.worldbody.find_all("geom"):
+        geom = element.geom if element.tag == "default" else element
+        if geom is not None and geom.friction is not None and len(geom.friction) == 3:
+            slide, torsion, rolling = geom.friction
+            geom.friction = [slide, torsion * k, rolling * k]
     for mesh in root.asset.find_all("mesh"):
         if mesh.vertex is not None:
             mesh.vertex = [v * k for v in mesh.vertex]

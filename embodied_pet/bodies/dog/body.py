@@ -32,8 +32,9 @@ from embodied_pet.bodies.arena.body import RESULTS, ArenaBody
 from embodied_pet.bodies.arena.faults import Faults
 from embodied_pet.bodies.arena.models import RoomSpec, room_scene, scaled
 from embodied_pet.bodies.arena.rooms import random_start, room_variant
-from embodied_pet.bodies.dog.gait import GaitParams
+from embodied_pet.bodies.dog.gait import GaitParams, neutral_feet
 from embodied_pet.bodies.dog.quadruped import LEGS, attachment_prefix, dog_model, place_upright
+from embodied_pet.bodies.dog.ranging import BALL_GROUP, DOG_GROUP, Rangefinder
 from embodied_pet.bodies.dog.settings import ROOM_SCALE, DogSettings
 from embodied_pet.bodies.dog.walker import TICK_SECONDS, Walker
 from embodied_pet.core.outcomes import Amplitude, Vector, change_of
@@ -48,6 +49,17 @@ moves from two starts; the default gait's 0.5 m/s: 0.427 ± 0.009)."""
 NOSES = {"nose_tip": (0.42, 0.0, 0.05), "nose_left": (0.3, 0.15, 0.05),
          "nose_right": (0.3, -0.15, 0.05)}
 """The nose sites on the torso's head end (its frame: +x ahead), a triangle for the gradient."""
+TOE_RADIUS = 0.08
+"""m: the suite quadruped's toe spheres."""
+FOOTPRINT = (GAIT.foot_radius + TOE_RADIUS, GAIT.foot_radius / math.sqrt(2) + TOE_RADIUS + 0.04)
+"""m: the half-length and half-width of the floor the feet cover about the torso's centre,
+along and across the way it walks: ahead, the neutral foot radius and the toe (a front foot
+swings at most that far forward); aside, the neutral feet's lateral place, the toe and 4 cm."""
+WALL_HEIGHT = 1.0
+"""m: the dog's room has walls taller than its back (0.8 m): its trot kicks the ball up to 0.9
+m high, over the scaled room's 0.5 m walls."""
+STRIDES = 4
+"""A move shortened for a wall is a whole number of quarter strides (so plans can be reused)."""
 TIMESTEP = 0.005
 """The suite quadruped's own timestep, which the gait was measured at."""
 
@@ -94,6 +106,10 @@ def build_model(spec: RoomSpec) -> tuple[mjcf.RootElement, str]:
     """The room for ``spec`` with the dog attached (a free joint on its frame, nose sites on its
     torso); the dog's name prefix."""
     root = room_scene(spec, TIMESTEP)
+    for side in ("north", "south", "east", "west"):
+        wall = root.find("geom", f"wall_{side}")
+        wall.pos = [wall.pos[0], wall.pos[1], WALL_HEIGHT / 2]
+        wall.size = [wall.size[0], wall.size[1], WALL_HEIGHT / 2]
     dog = dog_model()
     for sensor in list(dog.sensor.all_children()):  # rays drawn over the video; unused
         if sensor.tag == "rangefinder":
@@ -102,6 +118,9 @@ def build_model(spec: RoomSpec) -> tuple[mjcf.RootElement, str]:
     torso.pos = [0.0, 0.0, 0.0]  # the free joint's position is the torso's (the watchdogs read it)
     for name, pos in NOSES.items():
         torso.add("site", name=name, pos=list(pos), size=[0.02], rgba=[0.2, 0.2, 0.2, 1])
+    for geom in dog.find_all("geom"):  # the rangefinders see neither the dog nor the ball
+        geom.group = DOG_GROUP
+    root.find("geom", "ball").group = BALL_GROUP
     frame = root.worldbody.attach(dog)
     frame.add("freejoint")
     return root, attachment_prefix(dog)
@@ -141,6 +160,8 @@ class DogBody(ArenaBody):
         self._warning_numbers = d.warning.number
         servos = self.walker.index.servos
         self._servos = servos
+        self._travel = self.walker.travel(TICK_SECONDS)
+        self._ranging = Rangefinder(m, d, *FOOTPRINT, reach=self._travel)
         self._odor_field(0.0)
         self._start(s.battery, own_start, s.initial_play)
         self.work_joules = 0.0  # the servos' positive work so far (for calibration)
@@ -178,7 +199,11 @@ class DogBody(ArenaBody):
         self._work = 0.0
         moving = bool(cx or cy)
         if moving:  # the head leads: it turns towards the direction it walks, as a dog does
-            self.walker.move((cx, cy), TICK_SECONDS, self._period, heading=math.atan2(cy, cx))
+            norm = math.hypot(cx, cy)
+            free = self._ranging.free_travel(x0, y0, (cx / norm, cy / norm))
+            stride = min(STRIDES, math.floor(free / self._travel * STRIDES)) / STRIDES
+            self.walker.move((cx, cy) if stride else (0.0, 0.0), TICK_SECONDS, self._period,
+                             heading=math.atan2(cy, cx), stride=stride or 1.0)
         else:
             self.walker.rest(TICK_SECONDS, self._period)
         mujoco.mj_forward(self._m, self._d)  # the noses' positions at the tick's end
@@ -227,7 +252,11 @@ class DogBody(ArenaBody):
                 self.physics.upright())
 
     def describe(self) -> dict[str, Any]:
-        return {**super().describe(), "scale": self.spec.scale}
+        """The arena's description, its scale and the dog's length (front toes to back toes in
+        the neutral stance: a ball within it of two walls is in a corner)."""
+        feet = neutral_feet(GAIT, self.walker.geometry)[:, 0]
+        length = float(feet.max() - feet.min()) + 2 * TOE_RADIUS
+        return {**super().describe(), "scale": self.spec.scale, "body_length": round(length, 3)}
 
     # -- internals --------------------------------------------------------------------------
     def _sense(self) -> None:

@@ -118,9 +118,11 @@ class Walker:
     # -- ticks -----------------------------------------------------------------------------
 
     def move(self, direction: tuple[float, float], seconds: float = TICK_SECONDS,
-             on_period: Callable[[], None] | None = None, heading: float | None = None) -> None:
+             on_period: Callable[[], None] | None = None, heading: float | None = None,
+             stride: float = 1.0) -> None:
         """Walk the world ``direction`` for one tick of ``seconds`` simulated seconds, holding
-        ``heading`` (rad; None: the last target), and end standing in the neutral stance.
+        ``heading`` (rad; None: the last target), and end standing in the neutral stance;
+        ``stride`` (0..1) shortens the move's travel to that fraction (the same steps, slower).
 
         ``direction`` is normalised; (0, 0) steps in place, turning towards the heading (at
         most ``turn_rate`` per walking second: 62 degrees per default tick; it overshoots by
@@ -135,8 +137,10 @@ class Walker:
 
         Raises:
             ValueError: ``seconds`` is not a whole number of control periods or is shorter than
-                ``params.shortest_move()``.
+                ``params.shortest_move()``; ``stride`` is outside [0, 1].
         """
+        if not 0.0 <= stride <= 1.0:
+            raise ValueError(f"stride must be in [0, 1], got {stride!r}")
         if heading is not None:
             self.heading_target = float(heading)
         target, now = self.heading_target, self.pose()[3]
@@ -146,7 +150,7 @@ class Walker:
         along = (0.0, 0.0)
         if length > 1e-9:
             c, s = math.cos(start), math.sin(start)
-            ux, uy = direction[0] / length, direction[1] / length
+            ux, uy = direction[0] / length * stride, direction[1] / length * stride
             along = (c * ux + s * uy, -s * ux + c * uy)
         plan = self._plan(seconds, along, turn)
         self.last_plan = plan
@@ -159,6 +163,10 @@ class Walker:
             mujoco.mj_step(m, d, n)
             if on_period is not None:
                 on_period()
+
+    def travel(self, seconds: float = TICK_SECONDS) -> float:
+        """The planned torso travel (m) of a whole-stride move tick of ``seconds``."""
+        return self._plan(seconds, (1.0, 0.0), 0.0).distance
 
     def _plan(self, seconds: float, along: tuple[float, float], turn: float) -> MovePlan:
         """``gait.plan_move``, cached: a body holding one heading asks for few distinct plans."""

@@ -8,7 +8,7 @@ import math
 import pytest
 
 from embodied_pet import config, runner
-from embodied_pet.bodies.dog.body import FREE_MOVE, DogBody
+from embodied_pet.bodies.dog.body import FOOTPRINT, FREE_MOVE, DogBody
 from embodied_pet.bodies.dog.settings import ROOM_SCALE, DogSettings
 from embodied_pet.errors import ConfigError
 
@@ -46,12 +46,34 @@ def test_a_motor_primitive_walks_the_dog_one_cell_along_its_axis():
     assert p8.y < -0.9 and abs(p8.x) < 0.35  # the way its legs carried it (bent by the turn)
 
 
-def test_walking_into_a_wall_is_result_0_and_the_dog_stays_upright():
+def test_walking_into_a_wall_is_result_0_the_legs_stay_clear_and_it_walks_away():
     body = DogBody(DogSettings(start="room"), seed=2)
     half = body.spec.size[0] / 2
     positions = _walk(body, (1, 0), 16)
     assert body._results["p3"].value == 0  # the wall stops it
-    assert max(x for x, _ in positions) < half and body.physics.upright() > 0.8
+    # its rangefinders stop it before its feet meet the wall (a jammed dog never got away)
+    assert max(x for x, _ in positions) < half - FOOTPRINT[0] and body.physics.upright() > 0.8
+    x0 = positions[-1][0]
+    away = _walk(body, (-1, 0), 3)
+    assert body._results["p4"].value == 1 and x0 - away[-1][0] > 2 * FREE_MOVE
+
+
+def test_the_rangefinder_sees_walls_not_the_ball_nor_the_dog():
+    body = DogBody(DogSettings(start="room"), seed=0)
+    half = body.spec.size[0] / 2
+    x, y, _ = body.physics.pet_pose()
+    free = body._ranging
+    ahead, aside = FOOTPRINT
+    assert free.free_travel(half - ahead - 0.3, 0.0, (1.0, 0.0)) == pytest.approx(0.3, abs=1e-6)
+    assert free.free_travel(half - ahead + 0.1, 0.0, (1.0, 0.0)) == 0.0
+    assert free.free_travel(half - ahead - 0.3, 0.0, (-1.0, 0.0)) == free.reach
+    # along a wall: the wall beside it does not stop it, one in the footprint's way does
+    assert free.free_travel(0.0, half - aside - 0.05, (1.0, 0.0)) == free.reach
+    assert free.free_travel(0.0, half - aside + 0.05, (1.0, 0.0)) == 0.0
+    b = body._ball_q  # the ball right ahead of the dog does not stop it: it plays with it
+    body._d.qpos[b:b + 2] = (x + 0.8 * math.cos(0.3), y + 0.8 * math.sin(0.3))
+    body.physics.forward()
+    assert free.free_travel(x, y, (math.cos(0.3), math.sin(0.3))) == free.reach
 
 
 def test_a_move_costs_the_papers_hunger_and_standing_next_to_nothing():
