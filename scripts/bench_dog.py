@@ -53,8 +53,8 @@ def _dog(ep: runner.Episode) -> DogBody:
 
 def _stepping(step: Callable[..., None]) -> None:
     """The walker's ``mujoco`` with ``mj_step`` replaced by ``step`` (the rest unchanged)."""
-    walker.mujoco = SimpleNamespace(**{k: getattr(mujoco, k) for k in dir(mujoco)
-                                       if not k.startswith("__")}, mj_step=step)
+    names = {k: getattr(mujoco, k) for k in dir(mujoco) if not k.startswith("__")}
+    walker.mujoco = SimpleNamespace(**{**names, "mj_step": step})
 
 
 def record_controls(ticks: int, seed: int) -> tuple[mujoco.MjModel, mujoco.MjData, list]:

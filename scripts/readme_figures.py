@@ -274,6 +274,9 @@ VALUES: dict[str, Callable[[], str]] = {
     "showcase_s": _showcase,
     "pipeline_ratio": _render(lambda r: bench("bench_render").pipeline_ratio(r), ".2f"),
     "balanced_slowdown": _render(lambda r: bench("bench_render").balanced_slowdown(r), ".1f"),
+    "dog_speed": lambda: format(recorded.load("bench_dog")["simulated_s"]
+                                / recorded.load("bench_dog")["best"]["episode"], ".0f"),
+    "dog_overhead": lambda: format(recorded.load("bench_dog")["overhead_median"], ".2f"),
 }
 FIGURES: dict[str, Callable[[], str]] = {"bodies": bodies, "paper_pet_criteria": paper_pet_criteria,
                                          "policies": policies, "paper_pet": paper_pet,
