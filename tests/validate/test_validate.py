@@ -255,14 +255,15 @@ def test_the_video_of_the_worst_episode_is_that_very_episode(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("body", ["grid", "mujoco"])
+@pytest.mark.parametrize("body", ["grid", "mujoco", "dog"])
 def test_the_example_library_runs_and_explains(tmp_path, body):
     res = cli("explain", "--library", str(EXAMPLE))
     assert res.returncode == 0 and "explore process  (need: curiosity, activity: exploring)" \
         in res.stdout
     assert "S5  goal curiosity is 0" in res.stdout and "p8 is matches(p9)  ->  S3" in res.stdout
     out = tmp_path / "run"
-    res = cli("run", "--library", str(EXAMPLE), "--body", body, "--ticks", "400", "--out",
+    ticks = "1000" if body == "dog" else "400"  # the dog's long plays: explore first wins at 881
+    res = cli("run", "--library", str(EXAMPLE), "--body", body, "--ticks", ticks, "--out",
               str(out), "--no-video", "--no-rerun", "--quiet")
     assert res.returncode == 0, res.stderr
     header = (out / "episode.csv").read_text().splitlines()[0].split(",")
