@@ -31,6 +31,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: headless
 
 import mujoco
 import recorded
+from bench_mujoco import time_raw, timed
 
 from embodied_pet import config, runner
 from embodied_pet.bodies.dog import walker
@@ -86,34 +87,14 @@ def time_episode(ticks: int, seed: int) -> float:
     return time.perf_counter() - start
 
 
-def time_raw(m: mujoco.MjModel, start: mujoco.MjData, calls: list) -> float:
-    d = copy.copy(start)
-    ctrl, step = d.ctrl, mujoco.mj_step
-    t0 = time.perf_counter()
-    for values, nstep in calls:
-        ctrl[:] = values
-        step(m, d, nstep)
-    return time.perf_counter() - t0
-
-
-def _timed(fn: Callable[..., Any], bucket: list[float]) -> Callable[..., Any]:
-    def wrapper(*args: Any, **kwargs: Any) -> Any:
-        t0 = time.perf_counter()
-        try:
-            return fn(*args, **kwargs)
-        finally:
-            bucket[0] += time.perf_counter() - t0
-    return wrapper
-
-
 def split(ticks: int, seed: int) -> dict[str, float]:
     """Seconds in physics, the gait and sensing, steps and recording over one instrumented run."""
     ep = runner.build(_config(ticks, seed), record_trace=False)
     physics, body_tick, agent_tick = [0.0], [0.0], [0.0]
     body = _dog(ep)
-    _stepping(_timed(mujoco.mj_step, physics))
-    body.tick = _timed(body.tick, body_tick)  # type: ignore[method-assign]
-    ep.agent.tick = _timed(ep.agent.tick, agent_tick)  # type: ignore[method-assign]
+    _stepping(timed(mujoco.mj_step, physics))
+    body.tick = timed(body.tick, body_tick)  # type: ignore[method-assign]
+    ep.agent.tick = timed(ep.agent.tick, agent_tick)  # type: ignore[method-assign]
     try:
         t0 = time.perf_counter()
         for _ in range(ticks):

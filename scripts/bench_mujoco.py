@@ -105,7 +105,7 @@ def time_raw(m: mujoco.MjModel, start: mujoco.MjData, calls: list, scale: int = 
     return time.perf_counter() - t0
 
 
-def _timed(fn: Callable[..., Any], bucket: list[float]) -> Callable[..., Any]:
+def timed(fn: Callable[..., Any], bucket: list[float]) -> Callable[..., Any]:
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         t0 = time.perf_counter()
         try:
@@ -121,9 +121,9 @@ def split(ticks: int, seed: int) -> dict[str, float]:
     physics, body_tick, agent_tick = [0.0], [0.0], [0.0]
 
     body = _pet(ep)
-    body.drive.step = _timed(mujoco.mj_step, physics)
-    body.tick = _timed(body.tick, body_tick)  # type: ignore[method-assign]
-    ep.agent.tick = _timed(ep.agent.tick, agent_tick)  # type: ignore[method-assign]
+    body.drive.step = timed(mujoco.mj_step, physics)
+    body.tick = timed(body.tick, body_tick)  # type: ignore[method-assign]
+    ep.agent.tick = timed(ep.agent.tick, agent_tick)  # type: ignore[method-assign]
     t0 = time.perf_counter()
     for _ in range(ticks):
         runner.step(ep)
