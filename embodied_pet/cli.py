@@ -275,6 +275,7 @@ def _library(args: argparse.Namespace) -> str:
 
 
 def _compare(args: argparse.Namespace) -> int:
+    from embodied_pet.record.video import MACRO_BLOCK
     from embodied_pet.runner.pair import body_configs, compare
 
     cfg = resolve_config(args)
@@ -285,10 +286,11 @@ def _compare(args: argparse.Namespace) -> int:
     w, h = cfg["record"]["size"]
     n = len(configs)
     if n * w > config_mod.MAX_SIZE[0]:
+        pw = config_mod.MAX_SIZE[0] // n // MACRO_BLOCK * MACRO_BLOCK  # a valid 4:3 panel
+        ph = pw * 3 // 4 // MACRO_BLOCK * MACRO_BLOCK
         raise ConfigError(f"--size {w}x{h} makes a compare video of {n} panels {n * w} pixels "
                           f"wide; each panel may be at most {config_mod.MAX_SIZE[0] // n} wide "
-                          f"(e.g. {config_mod.MAX_SIZE[0] // n // 16 * 16}x"
-                          f"{config_mod.MAX_SIZE[0] // n // 16 * 12})")
+                          f"(e.g. {pw}x{ph})")
     names = [k.name for k in kinds]
     bar = _Progress(args.quiet, "tick", " + ".join(names), cfg["ticks"])
     try:

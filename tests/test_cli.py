@@ -225,6 +225,10 @@ def test_compare_puts_two_to_four_different_bodies_side_by_side(tmp_path):
         res = cli("compare", "--bodies", bodies, "--ticks", "5", "--out", str(tmp_path / "c"))
         assert res.returncode == 2 and "two to 4 different bodies" in res.stderr, (bodies,
                                                                                   res.stderr)
+    wide = cli("compare", "--bodies", "grid,mujoco,dog,examples/disc", "--size", "640x480",
+               "--ticks", "5", "--out", str(tmp_path / "c"))
+    assert wide.returncode == 2 and "4 panels 2560 pixels wide" in wide.stderr
+    assert "(e.g. 480x352)" in wide.stderr  # a size the video accepts (multiples of 16)
     both = cli("compare", "--room", "wall", "--layout", "open", "--ticks", "5", "--out",
                str(tmp_path / "c"))
     assert both.returncode == 2 and "as --room or as --layout, not both" in both.stderr

@@ -131,7 +131,7 @@ def compare(cfg: dict[str, Any], out: str | Path, size: tuple[int, int] = (640, 
                     save = writer.frames == poster[0]  # type: ignore[union-attr]
 
                     def finish(image: np.ndarray,
-                               huds: list[HudState | None] = [h for _, h in pictures],  # noqa: B006
+                               huds: tuple[HudState | None, ...] = tuple(h for _, h in pictures),
                                save: bool = save) -> None:
                         # in the encoder thread
                         for i, hud in enumerate(huds):
