@@ -27,7 +27,13 @@ from embodied_pet.bodies.arena.rooms import (  # noqa: F401  (re-exported: the r
     RoomSpec,
     room_variant,
 )
-from embodied_pet.bodies.arena.skirting import Ramp, corner_cove, obstacle_hull, room_ramps
+from embodied_pet.bodies.arena.skirting import (
+    Ramp,
+    Skirting,
+    corner_cove,
+    obstacle_hull,
+    room_ramps,
+)
 
 MODELS_ENV = "EMBODIED_PET_MODELS"
 """Environment variable that, when set, names a folder to use instead of the packaged models."""
@@ -125,13 +131,13 @@ def _required(root: mjcf.RootElement, kind: str, name: str) -> Any:
 
 
 def _place_cove(root: mjcf.RootElement, name: str, signs: tuple[int, int],
-                corner: tuple[float, float]) -> None:
+                corner: tuple[float, float], skirting: Skirting) -> None:
     """Poses the cove geom and mesh ``name`` at ``corner``, adding them when the XML has none."""
     mesh = root.find("mesh", name)
     if mesh is None:
         mesh = root.asset.add("mesh", name=name)
         root.worldbody.add("geom", name=name, dclass="skirting", type="mesh", mesh=name)
-    mesh.vertex = corner_cove(signs)
+    mesh.vertex = corner_cove(signs, skirting)
     root.find("geom", name).pos = [corner[0], corner[1], 0.0]
 
 
@@ -161,10 +167,10 @@ def shape_room(root: mjcf.RootElement, spec: RoomSpec) -> None:
     for name, (pos, size) in walls.items():
         wall = _required(root, "geom", name)
         wall.pos, wall.size = list(pos), list(size)
-    for side, ramp in room_ramps((hx, hy)).items():
+    for side, ramp in room_ramps((hx, hy), spec.skirting).items():
         _place_ramp(root, f"skirting_{side}", ramp)
     for corner, (sx, sy) in CORNERS.items():
-        _place_cove(root, f"cove_{corner}", (sx, sy), (sx * hx, sy * hy))
+        _place_cove(root, f"cove_{corner}", (sx, sy), (sx * hx, sy * hy), spec.skirting)
 
     template = _required(root, "body", "dock_0")
     index = 0
@@ -185,7 +191,7 @@ def shape_room(root: mjcf.RootElement, spec: RoomSpec) -> None:
             pos=[cx, cy, obstacle.height / 2], size=[ox, oy, obstacle.height / 2],
             rgba=[0.45, 0.4, 0.55, 1.0])
         root.asset.add("mesh", name=f"obstacle_{i}_skirting",
-                       vertex=obstacle_hull(obstacle.half_size))
+                       vertex=obstacle_hull(obstacle.half_size, skirting=spec.skirting))
         root.worldbody.add("geom", name=f"obstacle_{i}_skirting", dclass="skirting", type="mesh",
                            mesh=f"obstacle_{i}_skirting", pos=[cx, cy, 0.0])
 
@@ -227,7 +233,7 @@ def scaled(spec: RoomSpec, scale: float) -> RoomSpec:
                                     for o in spec.obstacles),
                     ball=xy(spec.ball),
                     pet_start=(*xy(spec.pet_start), spec.pet_start[2]),
-                    start_hunger=spec.start_hunger, scale=scale)
+                    start_hunger=spec.start_hunger, scale=scale, skirting=spec.skirting)
 
 
 def room_scene(spec: RoomSpec, timestep: float) -> mjcf.RootElement:

@@ -11,6 +11,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from embodied_pet.bodies.arena.skirting import SKIRTING, Skirting
+
 DOCK_RADIUS = 0.3
 """Radius of a dock's charging zone in m (the `dock_N_zone` site in room.xml)."""
 
@@ -96,6 +98,7 @@ class RoomSpec:
             such as the blocked path starts hungry); None: the battery's configured charge.
         scale: the room's lengths against the wheeled pet's (a larger body's room is the same
             room scaled up: walls, docks, ball and skirting alike).
+        skirting: the profile of the skirting and the corner coves, before ``scale``.
     """
 
     size: tuple[float, float] = (4.0, 4.0)
@@ -105,6 +108,7 @@ class RoomSpec:
     pet_start: tuple[float, float, float] = field(default=(0.0, 0.0, 0.0))
     start_hunger: float | None = None
     scale: float = 1.0
+    skirting: Skirting = SKIRTING
 
     def __post_init__(self) -> None:
         if len(self.size) != 2 or min(self.size) <= 0:

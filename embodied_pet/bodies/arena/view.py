@@ -9,7 +9,7 @@ import numpy as np
 
 from embodied_pet.bodies.arena.models import BALL_RADIUS, CORNERS, WALL_HEIGHT, WALL_THICKNESS
 from embodied_pet.bodies.arena.rooms import RoomSpec
-from embodied_pet.bodies.arena.skirting import SKIRTING_HEIGHT, cove_top, skirting_width
+from embodied_pet.bodies.arena.skirting import cove_top
 from embodied_pet.bodies.scene import Boxes, PoseSampler, Scene, floor_box, outer_walls
 
 
@@ -23,14 +23,15 @@ def arena_scene(spec: RoomSpec, docks: Any, dock_radius: float,
     obstacles = Boxes.of([(o.center[0], o.center[1], o.height / 2, o.half_size[0], o.half_size[1],
                            o.height / 2) for o in spec.obstacles])
     pads = np.array([(x, y, 0.002 * k) for x, y in docks], np.float32).reshape(-1, 3)
-    w, h = skirting_width() * k, SKIRTING_HEIGHT * k / 2
+    w, h = spec.skirting.width * k, spec.skirting.height * k / 2
     bands = [(0.0, hy - w / 2, h / 2, hx, w / 2, h / 2), (0.0, -hy + w / 2, h / 2, hx, w / 2, h / 2),
              (hx - w / 2, 0.0, h / 2, w / 2, hy, h / 2), (-hx + w / 2, 0.0, h / 2, w / 2, hy, h / 2)]
+    w, h = spec.skirting.obstacle_width * k, spec.skirting.obstacle_height * k / 2
     for o in spec.obstacles:
         (cx, cy), (ox, oy) = o.center, o.half_size
         bands.append((cx, cy, h / 2, ox + w, oy + w, h / 2))
     coves = np.array([(sx * hx + x * k, sy * hy + y * k, z * k) for sx, sy in CORNERS.values()
-                      for x, y, z in cove_top((sx, sy))], np.float32)
+                      for x, y, z in cove_top((sx, sy), spec.skirting)], np.float32)
     hz = pet_half_size[2]
     return Scene(floor=floor_box(extent, 0.01 * k),
                  walls=outer_walls(extent, WALL_THICKNESS * k, WALL_HEIGHT * k),

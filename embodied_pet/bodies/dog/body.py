@@ -19,6 +19,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from typing import Any
@@ -32,6 +33,7 @@ from embodied_pet.bodies.arena.body import RESULTS, ArenaBody
 from embodied_pet.bodies.arena.faults import Faults
 from embodied_pet.bodies.arena.models import RoomSpec, room_scene, scaled
 from embodied_pet.bodies.arena.rooms import random_start, room_variant
+from embodied_pet.bodies.arena.skirting import Skirting
 from embodied_pet.bodies.dog.gait import GaitParams, neutral_feet
 from embodied_pet.bodies.dog.quadruped import LEGS, attachment_prefix, dog_model, place_upright
 from embodied_pet.bodies.dog.ranging import BALL_GROUP, DOG_GROUP, Rangefinder
@@ -55,6 +57,16 @@ FOOTPRINT = (GAIT.foot_radius + TOE_RADIUS, GAIT.foot_radius / math.sqrt(2) + TO
 """m: the half-length and half-width of the floor the feet cover about the torso's centre,
 along and across the way it walks: ahead, the neutral foot radius and the toe (a front foot
 swings at most that far forward); aside, the neutral feet's lateral place, the toe and 4 cm."""
+SKIRTING = Skirting.of_width(FOOTPRINT[0] / ROOM_SCALE, cove_reach=1.2)
+"""The dog's room's skirting (in the wheeled pet's lengths, before :data:`ROOM_SCALE`): the
+wheeled pet's 6 degree slope as wide as the dog's footprint reaches ahead (0.9 m, rising 9.5 cm),
+coves 2.4 m along the walls (as far as the docks allow: their feet pass through the corner docks'
+centres). Its trot cannot bring its nose to a ball that rests within about a metre of a wall, as
+the wheeled pet's skirting leaves it (0.54 m out, measured): its S3 detours along the wall, the
+wrong way as often as not. On this skirting a ball left against a wall rolls out to 1.5 m, one in
+a corner to 2.6 m from both walls. Round an obstacle the skirting stays the wheeled pet's (scaled:
+4 cm): a 9.5 cm hump along the blocked room's wall tripped the dog's first trip round its end in 8
+of 8 episodes (the battery ran out)."""
 WALL_HEIGHT = 1.0
 """m: the dog's room has walls taller than its back (0.8 m): its trot kicks the ball up to 0.9
 m high, over the scaled room's 0.5 m walls."""
@@ -139,7 +151,7 @@ class DogBody(ArenaBody):
     def __init__(self, settings: DogSettings | None = None, seed: int = 0) -> None:
         self.settings = s = settings or DogSettings()
         self.rng = np.random.default_rng(seed)
-        spec = scaled(room_variant(s.room), ROOM_SCALE)
+        spec = scaled(dataclasses.replace(room_variant(s.room), skirting=SKIRTING), ROOM_SCALE)
         own_start = s.start == "room" or (s.start == "auto" and bool(spec.obstacles))
         if not own_start:
             spec = random_start(spec, self.rng)
@@ -199,11 +211,10 @@ class DogBody(ArenaBody):
         self._work = 0.0
         moving = bool(cx or cy)
         if moving:  # the head leads: it turns towards the direction it walks, as a dog does
-            norm = math.hypot(cx, cy)
-            free = self._ranging.free_travel(x0, y0, (cx / norm, cy / norm))
+            wx, wy, free = self._walkable(x0, y0, cx, cy)
             stride = min(STRIDES, math.floor(free / self._travel * STRIDES)) / STRIDES
-            self.walker.move((cx, cy) if stride else (0.0, 0.0), TICK_SECONDS, self._period,
-                             heading=math.atan2(cy, cx), stride=stride or 1.0)
+            self.walker.move((wx, wy) if stride else (0.0, 0.0), TICK_SECONDS, self._period,
+                             heading=math.atan2(wy, wx), stride=stride or 1.0)
         else:
             self.walker.rest(TICK_SECONDS, self._period)
         mujoco.mj_forward(self._m, self._d)  # the noses' positions at the tick's end
@@ -232,6 +243,20 @@ class DogBody(ArenaBody):
         self.activity = ("playing" if playing else "eating" if docked
                          else "moving" if moved else "idle")
         self.tick_count += 1
+
+    def _walkable(self, x: float, y: float, cx: int, cy: int) -> tuple[float, float, float]:
+        """The direction to walk for the composed movement (cx, cy) and its free travel (m): a
+        diagonal that something cuts short slides along it, walking its freer axis alone (as
+        a wheeled pet pushing into a wall at a slant slides along it), so that the axis into
+        the obstacle is the blocked one."""
+        norm = math.hypot(cx, cy)
+        free = self._ranging.free_travel(x, y, (cx / norm, cy / norm))
+        if free < self._travel and cx and cy:
+            along_x = self._ranging.free_travel(x, y, (float(cx), 0.0))
+            along_y = self._ranging.free_travel(x, y, (0.0, float(cy)))
+            if max(along_x, along_y) > free:
+                return (cx, 0.0, along_x) if along_x >= along_y else (0.0, cy, along_y)
+        return cx, cy, free
 
     def _period(self) -> None:
         """After each control period: the servos' positive work, then the video's watcher."""

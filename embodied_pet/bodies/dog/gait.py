@@ -68,6 +68,10 @@ class GaitParams:
             the torso's centre by this times the lag, the other way (so the torso turns on).
         lead_yaw: lead term of the yaw servos, s.
         lead_leg: lead term of the lift and extend servos, s.
+        course_lead: a move that turns walks its direction turned the other way by this
+            fraction of the turn: the servos' lag bends the torso's course towards the turn by
+            about a quarter of it (a median 16 degrees for turns of 60-75 degrees over 753 moves
+            of two episodes; 0.2 with this lead).
     """
 
     period: float = 0.7
@@ -83,6 +87,7 @@ class GaitParams:
     yaw_gain: float = 3.0
     lead_yaw: float = 0.14
     lead_leg: float = 0.12
+    course_lead: float = 0.25
 
     def __post_init__(self) -> None:
         for field in dataclasses.fields(self):
@@ -94,7 +99,8 @@ class GaitParams:
         for name in positive:
             if getattr(self, name) <= 0:
                 raise ValueError(f"GaitParams.{name} must be > 0, got {getattr(self, name)!r}")
-        for name in ("settle", "sag", "turn_rate", "yaw_gain", "lead_yaw", "lead_leg"):
+        for name in ("settle", "sag", "turn_rate", "yaw_gain", "lead_yaw", "lead_leg",
+                     "course_lead"):
             if getattr(self, name) < 0:
                 raise ValueError(f"GaitParams.{name} must be >= 0, got {getattr(self, name)!r}")
         if not 0.5 < self.duty < 1.0:
@@ -241,7 +247,9 @@ def plan_move(params: GaitParams, geom: LegGeometry, seconds: float, period: flo
               direction: tuple[float, float], turn: float) -> MovePlan:
     """Plans a move tick of ``seconds`` at control ``period``: walk along ``direction`` (a unit or
     zero vector in the torso frame at the tick's start) and turn by ``turn`` rad on the way
-    (clipped to ``turn_rate`` times the walking time), then stand in the neutral stance.
+    (clipped to ``turn_rate`` times the walking time), then stand in the neutral stance. The
+    planned course is ``direction`` turned by ``-course_lead`` times the turn, so that the
+    course the torso walks is ``direction``.
 
     Raises:
         ValueError: if ``seconds`` is shorter than ``params.shortest_move()`` or not a whole
@@ -258,7 +266,7 @@ def plan_move(params: GaitParams, geom: LegGeometry, seconds: float, period: flo
     stop = (steps - 1) * half + swing  # the last touchdown
     total = _travel(np.array(stop), stop, params.ramp).item()
     turn = float(np.clip(turn, -params.turn_rate * stop, params.turn_rate * stop))
-    along = np.asarray(direction, dtype=float)
+    along = _rotate(-params.course_lead * turn, np.asarray(direction, dtype=float))
 
     def pose(at: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The planned torso (xy (..., 2), yaw (...)) in the start frame at times ``at``."""

@@ -17,8 +17,9 @@ from typing import Any
 import mujoco
 import numpy as np
 
-FAN = np.radians([-75.0, -50.0, -25.0, 0.0, 25.0, 50.0, 75.0])
-"""The rays' angles about the walking direction."""
+FAN = np.radians(np.arange(-90.0, 91.0, 15.0))
+"""The rays' angles about the walking direction: every 15 degrees to either side (at 25 degree
+spacing out to 75, a thin wall's end beside the dog fell between the rays and caught its legs)."""
 RAY_HEIGHT = 0.3
 """m above the floor: under the walls' and obstacles' tops, over the skirting and the docks."""
 DOG_GROUP, BALL_GROUP = 1, 2

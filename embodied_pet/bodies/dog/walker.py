@@ -132,8 +132,9 @@ class Walker:
         it, and turns 0.01 ± 0.11 degrees, the torso's z axis at >= 0.99 of vertical (mean ±
         sd of 128 moves along the 4 axes and 4 diagonals from 4 start headings,
         scripts/probe_dog_gait.py). Into a wall it makes no progress and stays upright: the
-        body judges progress from ``pose()``. Turning while walking bends the course (a 45
-        degree turn: about 12 degrees off): turn in place first (``move((0, 0), heading=h)``).
+        body judges progress from ``pose()``. Turning while walking bends the course towards
+        the turn (a 45 degree turn: about 12 degrees off) unless ``params.course_lead`` (the
+        default's) plans against it: then within 4 degrees.
 
         Raises:
             ValueError: ``seconds`` is not a whole number of control periods or is shorter than

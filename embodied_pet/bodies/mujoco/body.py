@@ -37,7 +37,6 @@ from embodied_pet.bodies.arena.body import RESULTS, ArenaBody
 from embodied_pet.bodies.arena.faults import Faults
 from embodied_pet.bodies.arena.models import build_scene, room_variant
 from embodied_pet.bodies.arena.rooms import random_start
-from embodied_pet.bodies.arena.skirting import skirting_width
 from embodied_pet.bodies.mujoco.controller import ControllerConfig, Drive, heading_of
 from embodied_pet.bodies.mujoco.physics import DriveLimits, PetPhysics
 from embodied_pet.bodies.mujoco.settings import MujocoSettings
@@ -81,7 +80,7 @@ class MujocoBody(ArenaBody):
         _check_drive(s.controller, self.physics.drive_speed_limits())
         self._controls = steps // s.control_substeps
         self._resolve(m)
-        self._odor_field(skirting_width() if s.odor_flow == "around" else None)
+        self._odor_field(self.spec.skirting.obstacle_width * self.spec.scale if s.odor_flow == "around" else None)
         self._start(s.battery, own_start, s.initial_play)
         self.drive_joules = 0.0  # energy the drive has drawn so far (for calibration)
         self.odor_noise = s.odor_noise  # the sensor noise now (a fault may raise it for a while)

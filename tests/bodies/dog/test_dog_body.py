@@ -8,7 +8,8 @@ import math
 import pytest
 
 from embodied_pet import config, runner
-from embodied_pet.bodies.dog.body import FOOTPRINT, FREE_MOVE, DogBody
+from embodied_pet.bodies.arena.models import BALL_RADIUS
+from embodied_pet.bodies.dog.body import FOOTPRINT, FREE_MOVE, SKIRTING, DogBody
 from embodied_pet.bodies.dog.settings import ROOM_SCALE, DogSettings
 from embodied_pet.errors import ConfigError
 
@@ -58,6 +59,16 @@ def test_walking_into_a_wall_is_result_0_the_legs_stay_clear_and_it_walks_away()
     assert body._results["p4"].value == 1 and x0 - away[-1][0] > 2 * FREE_MOVE
 
 
+def test_a_diagonal_into_a_wall_slides_along_it_the_axis_into_the_wall_blocked():
+    body = DogBody(DogSettings(start="room"), seed=2)
+    positions = _walk(body, (1, 0), 12)  # up to the east wall
+    assert body._results["p3"].value == 0
+    x0, y0 = positions[-1]
+    _, (x2, y2) = _walk(body, (1, 1), 2)
+    assert body._results["p3"].value == 0 and body._results["p5"].value == 1
+    assert y2 - y0 > 1.5 * FREE_MOVE and abs(x2 - x0) < 0.15 and body.physics.upright() > 0.9
+
+
 def test_the_rangefinder_sees_walls_not_the_ball_nor_the_dog():
     body = DogBody(DogSettings(start="room"), seed=0)
     half = body.spec.size[0] / 2
@@ -74,6 +85,22 @@ def test_the_rangefinder_sees_walls_not_the_ball_nor_the_dog():
     body._d.qpos[b:b + 2] = (x + 0.8 * math.cos(0.3), y + 0.8 * math.sin(0.3))
     body.physics.forward()
     assert free.free_travel(x, y, (math.cos(0.3), math.sin(0.3))) == free.reach
+
+
+@pytest.mark.parametrize("x, y", [(0.3, -1), (1, -1), (-1, 1), (-1, 0.5)])
+def test_a_ball_left_against_a_wall_or_in_a_corner_rolls_out_of_the_dogs_footprint(x, y):
+    """The dog's trot keeps its torso a footprint (0.9 m) off a wall, and its nose cannot reach
+    a ball resting closer: its skirting rolls the ball out beyond that, on the flat floor."""
+    body = DogBody(DogSettings(start="room"), seed=0)
+    half, r = body.spec.size[0] / 2, BALL_RADIUS * ROOM_SCALE
+    against = half - r - 0.01
+    b, v = body._ball_q, body._ball_v
+    body._d.qpos[b:b + 2] = [c * against if abs(c) == 1 else c * half for c in (x, y)]
+    body.physics.forward()
+    body.walker.rest(8.0)
+    bx, by = body._d.qpos[b:b + 2]
+    assert min(half - abs(bx), half - abs(by)) > max(FOOTPRINT[0], SKIRTING.width * ROOM_SCALE)
+    assert math.hypot(*body._d.qvel[v:v + 2]) < 0.02  # at rest
 
 
 def test_a_move_costs_the_papers_hunger_and_standing_next_to_nothing():

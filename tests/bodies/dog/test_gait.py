@@ -124,7 +124,7 @@ def test_the_inverse_kinematics_reaches_the_planned_feet(scene: quadruped.Scene)
 def test_a_plan_keeps_stance_feet_planted_and_ends_in_the_neutral_stance(
         scene: quadruped.Scene) -> None:
     m = mjcf.Physics.from_mjcf_model(scene.root).model.ptr
-    params, geometry = GaitParams(), quadruped.leg_geometry(m, scene.prefix)
+    params, geometry = GaitParams(course_lead=0.0), quadruped.leg_geometry(m, scene.prefix)
     plan = plan_move(params, geometry, TICK_SECONDS, 0.02, (0.6, -0.8), 0.2)
     # the torso's pose at the middle of each period, where the feet are planned
     xy = np.vstack([(plan.path[1:, :2] + plan.path[:-1, :2]) / 2, plan.path[-1:, :2]])
@@ -142,6 +142,9 @@ def test_a_plan_keeps_stance_feet_planted_and_ends_in_the_neutral_stance(
     standing = (np.arange(len(plan.ctrl)) + 0.5) * 0.02 >= plan.walk_seconds
     assert standing.sum() >= round(params.settle / 0.02) and np.all(plan.aloft[standing] == 0)
     assert np.all(plan.ctrl[standing][1:] == plan.ctrl[-1])  # the lead's rate is 0
+    led = plan_move(GaitParams(course_lead=0.5), geometry, TICK_SECONDS, 0.02, (0.6, -0.8), 0.2)
+    course = math.atan2(led.path[-1, 1], led.path[-1, 0]) - math.atan2(-0.8, 0.6)
+    assert course == pytest.approx(-0.1) and led.distance == pytest.approx(plan.distance)
 
 
 def test_a_plan_refuses_a_tick_too_short_or_off_the_control_period(
@@ -157,7 +160,7 @@ def test_a_plan_refuses_a_tick_too_short_or_off_the_control_period(
 BAD = [("period", 0.0), ("duty", 0.5), ("duty", 1.0), ("lift", -0.1), ("stance_height", 0.0),
        ("foot_radius", -1.0), ("speed", 0.0), ("ramp", 0.0), ("settle", -0.1), ("sag", -0.01),
        ("turn_rate", -1.0), ("yaw_gain", -1.0), ("lead_yaw", -0.1), ("lead_leg", -0.1),
-       ("speed", math.nan), ("lift", "high")]
+       ("course_lead", -0.1), ("speed", math.nan), ("lift", "high")]
 
 
 @pytest.mark.parametrize(("field", "value"), BAD)
@@ -217,6 +220,23 @@ def test_stepping_in_place_turns_towards_the_target_heading(scene: quadruped.Sce
     x1, y1, _, heading, upright = walker.pose()
     assert math.degrees(heading) == pytest.approx(30, abs=4)
     assert math.hypot(x1 - x0, y1 - y0) < 0.03 and upright > 0.95
+
+
+@pytest.mark.parametrize("lead, off", [(0.0, (8.0, 20.0)), (GaitParams().course_lead, (0.0, 4.0))])
+def test_a_move_that_turns_walks_its_direction_with_the_course_lead(
+        scene: quadruped.Scene, lead: float, off: tuple[float, float]) -> None:
+    """Turning 45 degrees on the way bends the course about 12 degrees towards the turn
+    without the lead, under 4 with it."""
+    physics = mjcf.Physics.from_mjcf_model(scene.root)
+    quadruped.place_upright(physics, scene.prefix, 0.5, -0.5, 0.0)
+    walker = Walker(physics, scene.prefix, GaitParams(course_lead=lead))
+    walker.rest(0.5)
+    x0, y0, _ = walker.position()
+    walker.move((0.0, -1.0), heading=math.radians(-45))
+    x1, y1, _, heading, _ = walker.pose()
+    assert math.degrees(heading) == pytest.approx(-45, abs=6)
+    bend = -(math.degrees(math.atan2(y1 - y0, x1 - x0)) + 90)  # towards the turn: > 0
+    assert off[0] <= abs(bend) < off[1] and (bend > 0 or lead)
 
 
 def test_the_same_moves_from_the_same_state_give_identical_states(scene: quadruped.Scene) -> None:

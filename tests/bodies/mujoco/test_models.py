@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from pathlib import Path
@@ -24,6 +25,7 @@ from embodied_pet.bodies.arena.models import (
     room_variant,
     scene_xml,
 )
+from embodied_pet.bodies.arena.skirting import SKIRTING, Skirting
 from embodied_pet.bodies.mujoco.physics import PetPhysics
 
 DECORATIVE_GEOMS: tuple[str, ...] = ()
@@ -297,3 +299,34 @@ def test_blocked_room_stops_a_pet_driving_straight_to_its_nearest_dock() -> None
 def test_set_drive_refuses_a_non_finite_command() -> None:
     with pytest.raises(ValueError, match="forward=nan"):
         PetPhysics.from_room().set_drive(float("nan"), 0.0)
+
+
+def test_a_wider_skirting_keeps_its_slope_and_widens_the_ramps_coves_and_obstacle_hulls() -> None:
+    wide = Skirting.of_width(0.45, cove_reach=1.2)
+    assert wide.width == pytest.approx(0.45) and wide.slope == SKIRTING.slope
+    for skirting in (wide, SKIRTING):
+        root = build_scene(dataclasses.replace(room_variant("blocked"), skirting=skirting))
+        m = mujoco.MjModel.from_xml_string(root.to_xml_string())
+        # the ramp's slanted half-width spans the slope (and the bit inside the wall)
+        slant = 2 * m.geom("skirting_south").size[1] * math.cos(skirting.slope)
+        assert slant == pytest.approx(skirting.width + 0.02, abs=1e-6)
+        cove = np.reshape(root.find("mesh", "cove_south_west").vertex, (-1, 3))
+        assert skirting.cove_height < cove[:, 2].max() < 1.1 * skirting.cove_height
+        assert np.abs(cove[:, :2]).max() == pytest.approx(skirting.cove_reach + 0.02)
+        hull = np.reshape(root.find("mesh", "obstacle_0_skirting").vertex, (-1, 3))
+        assert hull[:, 2].max() == pytest.approx(skirting.obstacle_height)
+        half = room_variant("blocked").obstacles[0].half_size
+        assert hull[:, 0].max() == pytest.approx(half[0] + skirting.obstacle_width)
+    # round an obstacle, a skirting of its own: the wheeled pet's unless asked
+    assert wide.obstacle_height == SKIRTING.height
+    high = Skirting(obstacle_height=0.05)
+    hull = np.reshape(build_scene(dataclasses.replace(room_variant("blocked"), skirting=high))
+                      .find("mesh", "obstacle_0_skirting").vertex, (-1, 3))
+    assert hull[:, 2].max() == pytest.approx(0.05)
+
+
+@pytest.mark.parametrize("fields", [{"height": 0.0}, {"cove_reach": -1.0}, {"slope": 2.0},
+                                    {"obstacle_height": 0.0}])
+def test_a_skirting_without_a_slope_is_refused(fields: dict[str, float]) -> None:
+    with pytest.raises(ValueError, match="skirting needs"):
+        Skirting(**fields)
