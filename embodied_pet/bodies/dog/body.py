@@ -211,8 +211,7 @@ class DogBody(ArenaBody):
         self._work = 0.0
         moving = bool(cx or cy)
         if moving:  # the head leads: it turns towards the direction it walks, as a dog does
-            wx, wy, free = self._walkable(x0, y0, cx, cy)
-            stride = min(STRIDES, math.floor(free / self._travel * STRIDES)) / STRIDES
+            wx, wy, stride = self._walkable(x0, y0, cx, cy)
             self.walker.move((wx, wy) if stride else (0.0, 0.0), TICK_SECONDS, self._period,
                              heading=math.atan2(wy, wx), stride=stride or 1.0)
         else:
@@ -245,18 +244,25 @@ class DogBody(ArenaBody):
         self.tick_count += 1
 
     def _walkable(self, x: float, y: float, cx: int, cy: int) -> tuple[float, float, float]:
-        """The direction to walk for the composed movement (cx, cy) and its free travel (m): a
-        diagonal that something cuts short slides along it, walking its freer axis alone (as
-        a wheeled pet pushing into a wall at a slant slides along it), so that the axis into
-        the obstacle is the blocked one."""
+        """The direction to walk for the composed movement (cx, cy) and the stride (a whole
+        number of quarters, 0..1) that keeps the footprint clear. A diagonal cut so short that
+        both its axes would read blocked slides along what stops it instead: it walks its freer
+        axis alone (as a wheeled pet pushing into a wall at a slant slides along it), so that
+        the axis into the obstacle is the blocked one."""
         norm = math.hypot(cx, cy)
-        free = self._ranging.free_travel(x, y, (cx / norm, cy / norm))
-        if free < self._travel and cx and cy:
-            along_x = self._ranging.free_travel(x, y, (float(cx), 0.0))
-            along_y = self._ranging.free_travel(x, y, (0.0, float(cy)))
-            if max(along_x, along_y) > free:
+        stride = self._stride(x, y, (cx / norm, cy / norm))
+        if cx and cy and stride < self.settings.block_fraction:
+            along_x = self._stride(x, y, (float(cx), 0.0))
+            along_y = self._stride(x, y, (0.0, float(cy)))
+            if max(along_x, along_y) > stride:
                 return (cx, 0.0, along_x) if along_x >= along_y else (0.0, cy, along_y)
-        return cx, cy, free
+        return cx, cy, stride
+
+    def _stride(self, x: float, y: float, direction: tuple[float, float]) -> float:
+        """The longest whole number of quarter strides along ``direction`` the rangefinders
+        allow, as a fraction of a whole-stride move."""
+        free = self._ranging.free_travel(x, y, direction)
+        return min(STRIDES, math.floor(free / self._travel * STRIDES)) / STRIDES
 
     def _period(self) -> None:
         """After each control period: the servos' positive work, then the video's watcher."""
