@@ -7,7 +7,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from embodied_pet.bodies.arena.skirting import SKIRTING_HEIGHT, cove_top, skirting_width
+from embodied_pet.bodies.arena.skirting import SKIRTING, cove_top
 from embodied_pet.bodies.contract import RGB, FrameSource
 from embodied_pet.bodies.rendering import MujocoFrames
 from embodied_pet.bodies.scene import Boxes, PoseSampler, Scene, floor_box, outer_walls
@@ -31,7 +31,7 @@ class DiscView:
         h = b.room.size / 2
         extent = (-h, h, -h, h)
         docks = np.array([(x, y, 0.002) for x, y in b.docks], np.float32).reshape(-1, 3)
-        w, t = skirting_width(), SKIRTING_HEIGHT / 2  # the skirting as flat bands, half as high
+        w, t = SKIRTING.width, SKIRTING.height / 2  # the skirting as flat bands, half as high
         bands = [(0.0, h - w / 2, t / 2, h, w / 2, t / 2), (0.0, -h + w / 2, t / 2, h, w / 2, t / 2),
                  (h - w / 2, 0.0, t / 2, w / 2, h, t / 2), (-h + w / 2, 0.0, t / 2, w / 2, h, t / 2)]
         coves = np.array([(sx * h + x, sy * h + y, z) for sx, sy in CORNERS.values()

@@ -7,6 +7,7 @@ food docks, interior obstacles, the ball, the pet's start pose and the overview 
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.resources
 import math
 import os
@@ -228,12 +229,11 @@ def scaled(spec: RoomSpec, scale: float) -> RoomSpec:
     def xy(p: tuple[float, ...]) -> tuple[float, float]:
         return (p[0] * scale, p[1] * scale)
 
-    return RoomSpec(size=xy(spec.size), docks=tuple(xy(d) for d in spec.docks),
-                    obstacles=tuple(Obstacle(xy(o.center), xy(o.half_size), o.height * scale)
-                                    for o in spec.obstacles),
-                    ball=xy(spec.ball),
-                    pet_start=(*xy(spec.pet_start), spec.pet_start[2]),
-                    start_hunger=spec.start_hunger, scale=scale, skirting=spec.skirting)
+    return dataclasses.replace(
+        spec, size=xy(spec.size), docks=tuple(xy(d) for d in spec.docks),
+        obstacles=tuple(Obstacle(xy(o.center), xy(o.half_size), o.height * scale)
+                        for o in spec.obstacles),
+        ball=xy(spec.ball), pet_start=(*xy(spec.pet_start), spec.pet_start[2]), scale=scale)
 
 
 def room_scene(spec: RoomSpec, timestep: float) -> mjcf.RootElement:

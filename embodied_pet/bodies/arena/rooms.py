@@ -154,11 +154,13 @@ def room_variant(name: str) -> RoomSpec:
             f"unknown room variant {name!r}; valid: {', '.join(sorted(ROOM_VARIANTS))}") from None
 
 
-def random_start(spec: RoomSpec, rng: np.random.Generator) -> RoomSpec:
+def random_start(spec: RoomSpec, rng: np.random.Generator,
+                 wall_margin: float = 0.35) -> RoomSpec:
     """The room with a seeded random start pose for the body and the ball, clear of the docks
-    and the walls (distances at the room's scale)."""
+    and ``wall_margin`` off the walls (distances before the room's scale: the wheeled pet's 0.35
+    m clears its skirting and its half-length)."""
     k = spec.scale
-    hx, hy = spec.size[0] / 2 - 0.35 * k, spec.size[1] / 2 - 0.35 * k
+    hx, hy = spec.size[0] / 2 - wall_margin * k, spec.size[1] / 2 - wall_margin * k
     docks = np.array(spec.docks)
     for _ in range(1000):
         x, y = rng.uniform(-hx, hx), rng.uniform(-hy, hy)

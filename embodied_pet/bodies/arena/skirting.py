@@ -3,7 +3,7 @@
 In a plain box room a corner traps the ball for good: every push into a corner's quadrant drives
 it deeper, and the pet (0.27 m wide) cannot get behind a ball 8 cm from two walls. A real room's
 coved skirting fixes that physically: along the foot of each wall the floor rises by a
-:class:`Skirting`'s height over its width (``SKIRTING_HEIGHT`` over 0.19 m in the wheeled pet's
+:class:`Skirting`'s height over its width (2 cm over 0.19 m in the wheeled pet's
 room), so a ball that comes to rest against a wall or in a corner does not rest at all: it rolls
 back into the room.
 
@@ -69,7 +69,8 @@ class Skirting:
     slope: float = SKIRTING_SLOPE
 
     def __post_init__(self) -> None:
-        if not (min(self.height, self.cove_reach, self.obstacle_height) > 0
+        lengths = (self.height, self.cove_reach, self.obstacle_height)
+        if not (all(math.isfinite(v) and v > 0 for v in lengths)
                 and 0 < self.slope < math.pi / 2):
             raise ValueError(f"a skirting needs height, cove_reach and obstacle_height > 0 and "
                              f"a slope in (0, pi/2); got {self}")
@@ -98,11 +99,6 @@ class Skirting:
 
 SKIRTING = Skirting()
 """The wheeled pet's room's skirting: 2 cm over 0.19 m, coves 0.8 m along the walls."""
-
-
-def skirting_width(skirting: Skirting = SKIRTING) -> float:
-    """Horizontal width of the slope from the wall to its foot, m."""
-    return skirting.width
 
 
 class Ramp(NamedTuple):
@@ -153,13 +149,14 @@ def room_ramps(half: tuple[float, float], skirting: Skirting = SKIRTING) -> dict
 def corner_cove(signs: tuple[int, int], skirting: Skirting = SKIRTING) -> list[float]:
     """Vertices (flat x, y, z list, relative to the corner) of the cove filling a room's corner.
 
-    The wall skirting rolls a ball out to 0.3-0.4 m from a wall; in a corner it rolls out from
-    both walls and settles 0.3-0.4 m from each, still in the corner, where the pet drives it back
-    in. The cove is a plane sloping down the corner's diagonal at ``SKIRTING_SLOPE``, from
-    ``skirting.cove_height`` (5.9 cm in the wheeled pet's room) in the corner to the floor along
-    the line that meets each wall ``skirting.cove_reach`` from the corner: a ball anywhere in the corner's 0.4 m square rolls out along
-    the diagonal. It is a triangular prism whose top face is the slope, its edges inside the
-    walls (MuJoCo collides the mesh as its convex hull, which it is); the pet drives up it on its
+    In the wheeled pet's room the wall skirting rolls a ball out to 0.3-0.4 m from a wall; in a
+    corner it rolls out from both walls and settles 0.3-0.4 m from each, still in the corner,
+    where the pet drives it back in. The cove is a plane sloping down the corner's diagonal at
+    ``skirting.slope``, from ``skirting.cove_height`` (5.9 cm in the wheeled pet's room) in the
+    corner to the floor along the line that meets each wall ``skirting.cove_reach`` from the
+    corner: a ball anywhere in the corner's square (0.4 m there) rolls out along the diagonal.
+    It is a triangular prism whose top face is the slope, its edges inside the walls (MuJoCo
+    collides the mesh as its convex hull, which it is); the pet drives up it on its
     wheels (6 deg, as the skirting) until its bumper meets the walls.
 
     Args:
@@ -178,7 +175,7 @@ def cove_top(signs: tuple[int, int],
     counter-clockwise seen from above (its normal points up)."""
     sx, sy = signs
     reach, inside = skirting.cove_reach, _INSIDE
-    top = skirting.cove_height * (1 + 2 * inside / reach)  # the plane continued to (-inside, -inside)
+    top = skirting.cove_height * (1 + 2 * inside / reach)  # the plane continued to -inside
     feet = [(-sx * (reach + inside), sy * inside, 0.0), (sx * inside, -sy * (reach + inside), 0.0)]
     return [(sx * inside, sy * inside, top), *(feet if sx * sy > 0 else feet[::-1])]
 

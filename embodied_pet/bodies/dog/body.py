@@ -8,8 +8,10 @@
 - p3..p6 initiate a world-axis component of the movement; at the tick the dog walks the composed
   direction for one move of the gait (:class:`~embodied_pet.bodies.dog.walker.Walker`: a trot
   of 1.5 s ending in a four-feet stance; a free move travels 0.54 m, the dog's grid cell),
-  holding its heading. An axis's Result is 0 when the dog made less than ``block_fraction`` of
-  a free move's progress along it (a wall, an obstacle, a dock's edge).
+  holding its heading; its rangefinders shorten a move that would bring its feet to a wall, and
+  a diagonal cut to under ``block_fraction`` of a stride walks its freer axis alone (it slides
+  along the wall). An axis's Result is 0 when the dog made less than ``block_fraction`` of a
+  free move's progress along it (a wall, an obstacle, a dock's edge).
 - Eating and playing as the wheeled pet's: every nose site in a dock's charging zone, or the
   ball's odor saturated at the nose on a tick the dog walks; the nose in a dock eats even with
   the ball within reach (the dog's reach spans its front legs).
@@ -57,16 +59,23 @@ FOOTPRINT = (GAIT.foot_radius + TOE_RADIUS, GAIT.foot_radius / math.sqrt(2) + TO
 """m: the half-length and half-width of the floor the feet cover about the torso's centre,
 along and across the way it walks: ahead, the neutral foot radius and the toe (a front foot
 swings at most that far forward); aside, the neutral feet's lateral place, the toe and 4 cm."""
-SKIRTING = Skirting.of_width(FOOTPRINT[0] / ROOM_SCALE, cove_reach=1.2)
+SKIRTING = Skirting.of_width(1.25 / ROOM_SCALE, cove_reach=1.2)
 """The dog's room's skirting (in the wheeled pet's lengths, before :data:`ROOM_SCALE`): the
-wheeled pet's 6 degree slope as wide as the dog's footprint reaches ahead (0.9 m, rising 9.5 cm),
-coves 2.4 m along the walls (as far as the docks allow: their feet pass through the corner docks'
-centres). Its trot cannot bring its nose to a ball that rests within about a metre of a wall, as
-the wheeled pet's skirting leaves it (0.54 m out, measured): its S3 detours along the wall, the
-wrong way as often as not. On this skirting a ball left against a wall rolls out to 1.5 m, one in
-a corner to 2.6 m from both walls. Round an obstacle the skirting stays the wheeled pet's (scaled:
-4 cm): a 9.5 cm hump along the blocked room's wall tripped the dog's first trip round its end in 8
-of 8 episodes (the battery ran out)."""
+wheeled pet's 6 degree slope 1.25 m wide (13 cm high at the wall), coves 2.4 m along the walls
+(as far as the docks allow: their feet pass through the corner docks' centres). Its trot keeps
+the dog's torso 0.9 m off a wall and its nose cannot reach a ball resting within about a metre
+of one, as the wheeled pet's skirting leaves it (0.54 m out, measured): its S3 detours along the
+wall, the wrong way as often as not. The ball must also roll out past the docks' charging zones
+(1.6 m from the south wall): on a 0.9 m slope it rolled out to 1.5 m and settled in a zone,
+where the dog playing with it charged, and a process turned on 2-3 times in 2000 ticks. On this
+skirting a ball left against a wall rolls out to 2.1 m, one in a corner to 2.6 m from both
+walls. Round an obstacle the skirting stays the wheeled pet's (scaled: 4 cm): a 9.5 cm hump along
+the blocked room's wall tripped the dog's first trip round its end in 8 of 8 episodes (the
+battery ran out)."""
+START_MARGIN = SKIRTING.width + FOOTPRINT[0] / ROOM_SCALE
+"""A random start's distance off the walls (before :data:`ROOM_SCALE`): its toes (0.9 m from
+the torso's centre at most, whatever its heading) and the ball clear of the skirting's slope
+(the dog is stood upright on the flat floor)."""
 WALL_HEIGHT = 1.0
 """m: the dog's room has walls taller than its back (0.8 m): its trot kicks the ball up to 0.9
 m high, over the scaled room's 0.5 m walls."""
@@ -154,7 +163,7 @@ class DogBody(ArenaBody):
         spec = scaled(dataclasses.replace(room_variant(s.room), skirting=SKIRTING), ROOM_SCALE)
         own_start = s.start == "room" or (s.start == "auto" and bool(spec.obstacles))
         if not own_start:
-            spec = random_start(spec, self.rng)
+            spec = random_start(spec, self.rng, START_MARGIN)
         self.spec = spec
         self.mjcf_model, self.prefix = build_model(spec)
         self.physics = DogPhysics.from_mjcf_model(self.mjcf_model)

@@ -71,7 +71,7 @@ class GaitParams:
         course_lead: a move that turns walks its direction turned the other way by this
             fraction of the turn: the servos' lag bends the torso's course towards the turn by
             about a quarter of it (a median 16 degrees for turns of 60-75 degrees over 753 moves
-            of two episodes; 0.2 with this lead).
+            of two episodes; 0.2 degrees with this lead).
     """
 
     period: float = 0.7

@@ -80,7 +80,8 @@ class MujocoBody(ArenaBody):
         _check_drive(s.controller, self.physics.drive_speed_limits())
         self._controls = steps // s.control_substeps
         self._resolve(m)
-        self._odor_field(self.spec.skirting.obstacle_width * self.spec.scale if s.odor_flow == "around" else None)
+        around = s.odor_flow == "around"
+        self._odor_field(self.spec.skirting.obstacle_width * self.spec.scale if around else None)
         self._start(s.battery, own_start, s.initial_play)
         self.drive_joules = 0.0  # energy the drive has drawn so far (for calibration)
         self.odor_noise = s.odor_noise  # the sensor noise now (a fault may raise it for a while)

@@ -10,6 +10,7 @@ import pytest
 from embodied_pet import config, runner
 from embodied_pet.bodies.arena.models import BALL_RADIUS
 from embodied_pet.bodies.dog.body import FOOTPRINT, FREE_MOVE, SKIRTING, DogBody
+from embodied_pet.bodies.dog.quadruped import LEGS
 from embodied_pet.bodies.dog.settings import ROOM_SCALE, DogSettings
 from embodied_pet.errors import ConfigError
 
@@ -90,17 +91,31 @@ def test_the_rangefinder_sees_walls_not_the_ball_nor_the_dog():
 @pytest.mark.parametrize("x, y", [(0.3, -1), (1, -1), (-1, 1), (-1, 0.5)])
 def test_a_ball_left_against_a_wall_or_in_a_corner_rolls_out_of_the_dogs_footprint(x, y):
     """The dog's trot keeps its torso a footprint (0.9 m) off a wall, and its nose cannot reach
-    a ball resting closer: its skirting rolls the ball out beyond that, on the flat floor."""
+    a ball resting closer: its skirting rolls the ball out beyond that and beyond the docks'
+    charging zones (where its play would charge it), on the flat floor."""
     body = DogBody(DogSettings(start="room"), seed=0)
     half, r = body.spec.size[0] / 2, BALL_RADIUS * ROOM_SCALE
     against = half - r - 0.01
     b, v = body._ball_q, body._ball_v
     body._d.qpos[b:b + 2] = [c * against if abs(c) == 1 else c * half for c in (x, y)]
+    body._d.qpos[b + 2] = r + SKIRTING.cove_height * ROOM_SCALE + 0.01  # dropped onto the slope
     body.physics.forward()
     body.walker.rest(8.0)
     bx, by = body._d.qpos[b:b + 2]
-    assert min(half - abs(bx), half - abs(by)) > max(FOOTPRINT[0], SKIRTING.width * ROOM_SCALE)
+    (_, dock_y), *_ = body.spec.docks
+    zones = half - abs(dock_y) + body.physics.dock_radius  # the zones' far edge off the wall
+    assert min(half - abs(bx), half - abs(by)) > max(zones + r, FOOTPRINT[0])
     assert math.hypot(*body._d.qvel[v:v + 2]) < 0.02  # at rest
+
+
+@pytest.mark.parametrize("room", ["default", "small"])
+def test_a_random_start_keeps_the_dogs_toes_and_the_ball_off_the_skirting(room):
+    for seed in range(4):
+        body = DogBody(DogSettings(room=room), seed=seed)
+        clear = body.spec.size[0] / 2 - SKIRTING.width * ROOM_SCALE
+        toes = [body._d.site_xpos[body._m.site(f"{body.prefix}toe_{leg}").id] for leg in LEGS]
+        assert max(max(abs(x), abs(y)) for x, y, _ in toes) < clear
+        assert max(abs(c) for c in body.spec.ball) < clear
 
 
 def test_a_move_costs_the_papers_hunger_and_standing_next_to_nothing():

@@ -121,10 +121,11 @@ def test_the_inverse_kinematics_reaches_the_planned_feet(scene: quadruped.Scene)
 # -- the plan --------------------------------------------------------------------------------
 
 
+@pytest.mark.parametrize("lead", [0.0, GaitParams().course_lead])
 def test_a_plan_keeps_stance_feet_planted_and_ends_in_the_neutral_stance(
-        scene: quadruped.Scene) -> None:
+        scene: quadruped.Scene, lead: float) -> None:
     m = mjcf.Physics.from_mjcf_model(scene.root).model.ptr
-    params, geometry = GaitParams(course_lead=0.0), quadruped.leg_geometry(m, scene.prefix)
+    params, geometry = GaitParams(course_lead=lead), quadruped.leg_geometry(m, scene.prefix)
     plan = plan_move(params, geometry, TICK_SECONDS, 0.02, (0.6, -0.8), 0.2)
     # the torso's pose at the middle of each period, where the feet are planned
     xy = np.vstack([(plan.path[1:, :2] + plan.path[:-1, :2]) / 2, plan.path[-1:, :2]])
@@ -137,14 +138,25 @@ def test_a_plan_keeps_stance_feet_planted_and_ends_in_the_neutral_stance(
     assert slide.sum(axis=0).max() < 1e-3
     assert plan.aloft.max(axis=0).min() > 0.9  # every foot stepped
     assert plan.steps == 4 and plan.turn == pytest.approx(0.2)
-    assert plan.path[-1] == pytest.approx([0.6 * plan.distance, -0.8 * plan.distance, 0.2])
+    c, s = math.cos(-lead * 0.2), math.sin(-lead * 0.2)  # the course led against the turn
+    end = (c * 0.6 + s * 0.8, s * 0.6 - c * 0.8)
+    assert plan.path[-1] == pytest.approx([end[0] * plan.distance, end[1] * plan.distance, 0.2])
     assert plan.feet[-1] == pytest.approx(gait.neutral_feet(params, geometry))
     standing = (np.arange(len(plan.ctrl)) + 0.5) * 0.02 >= plan.walk_seconds
     assert standing.sum() >= round(params.settle / 0.02) and np.all(plan.aloft[standing] == 0)
     assert np.all(plan.ctrl[standing][1:] == plan.ctrl[-1])  # the lead's rate is 0
-    led = plan_move(GaitParams(course_lead=0.5), geometry, TICK_SECONDS, 0.02, (0.6, -0.8), 0.2)
-    course = math.atan2(led.path[-1, 1], led.path[-1, 0]) - math.atan2(-0.8, 0.6)
-    assert course == pytest.approx(-0.1) and led.distance == pytest.approx(plan.distance)
+
+
+def test_a_plans_course_leads_against_its_turn_by_the_course_lead(scene: quadruped.Scene) -> None:
+    m = mjcf.Physics.from_mjcf_model(scene.root).model.ptr
+    geometry = quadruped.leg_geometry(m, scene.prefix)
+    plain = plan_move(GaitParams(course_lead=0.0), geometry, TICK_SECONDS, 0.02, (0.6, -0.8), 0.2)
+    for lead in (0.5, GaitParams().course_lead):
+        led = plan_move(GaitParams(course_lead=lead), geometry, TICK_SECONDS, 0.02, (0.6, -0.8),
+                        0.2)
+        course = math.atan2(led.path[-1, 1], led.path[-1, 0]) - math.atan2(-0.8, 0.6)
+        assert course == pytest.approx(-lead * 0.2)
+        assert led.distance == pytest.approx(plain.distance) and led.turn == plain.turn
 
 
 def test_a_plan_refuses_a_tick_too_short_or_off_the_control_period(

@@ -326,7 +326,8 @@ def test_a_wider_skirting_keeps_its_slope_and_widens_the_ramps_coves_and_obstacl
 
 
 @pytest.mark.parametrize("fields", [{"height": 0.0}, {"cove_reach": -1.0}, {"slope": 2.0},
-                                    {"obstacle_height": 0.0}])
+                                    {"obstacle_height": 0.0}, {"cove_reach": math.nan},
+                                    {"obstacle_height": math.nan}, {"height": math.inf}])
 def test_a_skirting_without_a_slope_is_refused(fields: dict[str, float]) -> None:
     with pytest.raises(ValueError, match="skirting needs"):
         Skirting(**fields)

@@ -13,7 +13,7 @@ import pytest
 from embodied_pet.bodies.arena import odor
 from embodied_pet.bodies.arena.models import BALL_RADIUS
 from embodied_pet.bodies.arena.rooms import room_variant
-from embodied_pet.bodies.arena.skirting import skirting_width
+from embodied_pet.bodies.arena.skirting import SKIRTING
 from embodied_pet.bodies.mujoco.body import MujocoBody
 from embodied_pet.bodies.mujoco.physics import PetPhysics
 from embodied_pet.core.outcomes import Vector
@@ -62,7 +62,7 @@ def test_a_ball_left_against_a_wall_or_in_a_corner_rolls_off_the_skirting(x: flo
     against = HALF - BALL_RADIUS - 0.005  # touching the wall (both walls in a corner)
     physics.place_ball(x * against if abs(x) == 1 else x, y * against if abs(y) == 1 else y)
     physics.step(round(6.0 / physics.model.opt.timestep))
-    assert _wall_distance(*physics.ball_position()) > skirting_width()  # on the flat floor
+    assert _wall_distance(*physics.ball_position()) > SKIRTING.width  # on the flat floor
     assert physics.ball_speed() < 0.02  # and at rest there
 
 
@@ -97,7 +97,7 @@ def test_a_ball_the_pet_pushes_into_a_corner_comes_back_out() -> None:
         _tick(body, "p4", "p6")  # turn round and drive away
     for _ in range(8):
         _tick(body)
-    assert _wall_distance(*body.physics.ball_position()) > skirting_width()
+    assert _wall_distance(*body.physics.ball_position()) > SKIRTING.width
     assert body.physics.ball_speed() < 0.02
 
 
