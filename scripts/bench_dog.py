@@ -31,7 +31,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: headless
 
 import mujoco
 import recorded
-from bench_mujoco import time_raw, timed
+from bench_mujoco import print_split, print_times, time_raw, timed
 
 from embodied_pet import config, runner
 from embodied_pet.bodies.dog import walker
@@ -133,16 +133,12 @@ def main() -> None:
         raw.append(time_raw(m, start, calls))
     print(f"{args.ticks} dog ticks = {seconds:.0f} s simulated; {steps} mj_step steps of "
           f"{m.opt.timestep:g} s in {len(calls)} calls; mujoco {mujoco.__version__}")
-    for name, times in (("episode", episode), ("raw", raw)):
-        print(f"{name:8s} best {min(times):.3f} s  median {statistics.median(times):.3f} s  "
-              f"{seconds / min(times):,.0f} simulated s per wall s (best; target >= 60)")
+    print_times(seconds, {"episode": episode, "raw": raw}, "best; target >= 60")
     overhead = [e / r for e, r in zip(episode, raw, strict=True)]
     print(f"episode / raw: best {min(episode) / min(raw):.3f}  median "
           f"{statistics.median(overhead):.3f}  (target <= 1.5)")
     parts = split(args.ticks, args.seed)
-    total = parts.pop("total")
-    print("split (instrumented run): " + ", ".join(
-        f"{k} {v:.3f} s ({100 * v / total:.1f}%)" for k, v in parts.items()))
+    total = print_split(parts)
     if args.record:
         recorded.record("bench_dog", {
             "ticks": args.ticks, "repeats": args.repeats, "seed": args.seed,

@@ -150,6 +150,23 @@ def measured(results: dict[str, Any]) -> str:
             f"{parts}")
 
 
+def print_times(seconds: float, times: dict[str, list[float]], note: str = "best") -> None:
+    """One line per timed thing: its best and median wall time and ``seconds`` simulated per
+    wall second at its best (``note`` after it, in parentheses)."""
+    for name, values in times.items():
+        print(f"{name:8s} best {min(values):.3f} s  median {statistics.median(values):.3f} s  "
+              f"{seconds / min(values):,.0f} simulated s per wall s ({note})")
+
+
+def print_split(parts: dict[str, float]) -> float:
+    """Prints the instrumented run's split and returns its total, which ``parts`` loses (the
+    shares' base)."""
+    total = parts.pop("total")
+    print("split (instrumented run): " + ", ".join(
+        f"{k} {v:.3f} s ({100 * v / total:.1f}%)" for k, v in parts.items()))
+    return total
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--ticks", type=int, default=2000)
@@ -169,9 +186,7 @@ def main() -> None:
     print(f"{args.ticks} ticks = {seconds:.0f} s simulated; {steps} mj_step steps of "
           f"{m.opt.timestep:g} s in {len(calls)} calls ({steps / args.ticks:.0f} per tick); "
           f"old model: {steps * scale} steps of {old.opt.timestep:g} s; mujoco {mujoco.__version__}")
-    for name, times in (("episode", episode), ("raw", raw), ("old raw", old_raw)):
-        print(f"{name:8s} best {min(times):.3f} s  median {statistics.median(times):.3f} s  "
-              f"{seconds / min(times):,.0f} simulated s per wall s (best)")
+    print_times(seconds, {"episode": episode, "raw": raw, "old raw": old_raw})
     overhead = [e / r for e, r in zip(episode, raw)]
     speedup = [o / e for o, e in zip(old_raw, episode)]
     print(f"episode / raw (overhead over its own physics): best {min(episode) / min(raw):.3f}  "
@@ -180,9 +195,7 @@ def main() -> None:
           f"{min(old_raw) / min(episode):.2f}x  median {statistics.median(speedup):.2f}x  "
           f"(target >= 2)")
     parts = split(args.ticks, args.seed)
-    total = parts.pop("total")
-    print("split (instrumented run): " + ", ".join(
-        f"{k} {v:.3f} s ({100 * v / total:.1f}%)" for k, v in parts.items()))
+    total = print_split(parts)
     per_tick = {k: 1e6 * v / args.ticks for k, v in parts.items()}
     print("per tick: " + ", ".join(f"{k} {v:.0f} us" for k, v in per_tick.items()))
     if args.record:
