@@ -65,18 +65,30 @@ class ArenaBody:
         self.report: Reporter | None = None  # trace events
         self.violations: list[watchdog.Violation] = []  # the watchdogs failing after this tick
 
-    def _odor_field(self, margin: float | None) -> None:
+    def _odor_field(self, margin: float | None, ball_margin: float | None,
+                    exits: str = "nearest") -> None:
         """The docks' odor sources, with the routes round the room's obstacles (``margin`` m
-        off them; None: odor passes over them)."""
-        spec = self.spec
+        off them; None: odor passes over them), and the obstacles the ball's odor flows round
+        (``ball_margin`` m off them); ``exits``: how a path leaves a margin
+        (:class:`~embodied_pet.bodies.arena.odor.Obstacles`)."""
         self._docks = [tuple(p) for p in self.physics.dock_positions().tolist()]
-        self._obstacles = odor.Obstacles(
-            [(o.center[0] - o.half_size[0], o.center[1] - o.half_size[1],
-              o.center[0] + o.half_size[0], o.center[1] + o.half_size[1])
-             for o in spec.obstacles], (spec.size[0] / 2, spec.size[1] / 2),
-            margin=margin) if spec.obstacles and margin is not None else None
+        self._obstacles = self._flow(margin, exits)
+        self._ball_obstacles = (self._obstacles if ball_margin == margin
+                                else self._flow(ball_margin, exits))
         self._dock_routes = ([self._obstacles.routes(d) for d in self._docks]
                              if self._obstacles is not None else [])
+
+    def _flow(self, margin: float | None, exits: str) -> odor.Obstacles | None:
+        """What odor flows round at ``margin``: the room's obstacles (None: there are none, or
+        odor passes over them)."""
+        spec = self.spec
+        if not spec.obstacles or margin is None:
+            return None
+        return odor.Obstacles(
+            [(o.center[0] - o.half_size[0], o.center[1] - o.half_size[1],
+              o.center[0] + o.half_size[0], o.center[1] + o.half_size[1])
+             for o in spec.obstacles], (spec.size[0] / 2, spec.size[1] / 2), margin=margin,
+            exits=exits)
 
     def _bind(self) -> None:
         """Table I's primitives read the senses and the movements' Results; the motor ones
@@ -137,11 +149,17 @@ class ArenaBody:
 
     # -- internals --------------------------------------------------------------------------
     def _sample(self, noses: list[list[float]], sources: list[tuple[float, float]],
-                reach: float, routes: list[list[float]]) -> tuple[list[float], list[float]]:
+                reach: float, routes: list[list[float]],
+                obstacles: odor.Obstacles | None) -> tuple[list[float], list[float]]:
         """(readings, concentrations) at the nose sites, with the sensor noise now (see
-        :func:`odor.sample`); ``routes``: each source's routes round the obstacles."""
+        :func:`odor.sample`); ``routes``: each source's routes round ``obstacles``."""
         return odor.sample(noses, sources, reach, self.settings.odor_length, self.odor_noise,
-                           self.rng, self._obstacles, routes)
+                           self.rng, obstacles, routes)
+
+    def _ball_routes(self, ball: tuple[float, float]) -> list[list[float]]:
+        """The routes round the obstacles to the ball where it is now (none without them)."""
+        obstacles = self._ball_obstacles
+        return [obstacles.routes(ball)] if obstacles is not None else []
 
     def _report(self, kind: str, fields: dict[str, Any]) -> None:
         if self.report is not None:

@@ -40,7 +40,7 @@ from embodied_pet.bodies.dog.gait import GaitParams, neutral_feet
 from embodied_pet.bodies.dog.quadruped import LEGS, attachment_prefix, dog_model, place_upright
 from embodied_pet.bodies.dog.ranging import BALL_GROUP, DOG_GROUP, Rangefinder
 from embodied_pet.bodies.dog.settings import ROOM_SCALE, DogSettings
-from embodied_pet.bodies.dog.walker import TICK_SECONDS, Walker
+from embodied_pet.bodies.dog.walker import TICK_SECONDS, Walker, wrap_angle
 from embodied_pet.core.outcomes import Amplitude, Vector, change_of
 from embodied_pet.skills.movement import PRIMITIVE_AXES as AXES
 
@@ -59,6 +59,15 @@ FOOTPRINT = (GAIT.foot_radius + TOE_RADIUS, GAIT.foot_radius / math.sqrt(2) + TO
 """m: the half-length and half-width of the floor the feet cover about the torso's centre,
 along and across the way it walks: ahead, the neutral foot radius and the toe (a front foot
 swings at most that far forward); aside, the neutral feet's lateral place, the toe and 4 cm."""
+ODOR_MARGIN = math.hypot(*FOOTPRINT)
+"""m: how far the docks' odor keeps off an obstacle on its way round: the footprint's corner, so
+that the dog's feet clear the obstacle whichever way it faces with its centre on the path (the
+grid's smell follows the cells its pet can stand on). With no margin the path grazed the
+blocked room's wall end; the dog, 0.7 m wide each side, read blocked beside the end and detoured
+the wrong way (7 of 8 episodes went hungrier than 0.9); at the half-width, 0.7 m, its strides,
+in 8 directions, still strayed inside. The ball's odor keeps no margin: a ball within it is
+within the dog's reach, and with it the ball seemed to lie at the margin's edge (the dog stood
+astride it there, 3 of 8 blocked-room episodes)."""
 SKIRTING = Skirting.of_width(1.25 / ROOM_SCALE, cove_reach=1.2)
 """The dog's room's skirting (in the wheeled pet's lengths, before :data:`ROOM_SCALE`): the
 wheeled pet's 6 degree slope 1.25 m wide (13 cm high at the wall), coves 2.4 m along the walls
@@ -183,7 +192,7 @@ class DogBody(ArenaBody):
         self._servos = servos
         self._travel = self.walker.travel(TICK_SECONDS)
         self._ranging = Rangefinder(m, d, *FOOTPRINT, reach=self._travel)
-        self._odor_field(0.0)
+        self._odor_field(ODOR_MARGIN, ball_margin=0.0, exits="shortest")
         self._start(s.battery, own_start, s.initial_play)
         self.work_joules = 0.0  # the servos' positive work so far (for calibration)
         self.odor_noise = s.odor_noise
@@ -222,7 +231,8 @@ class DogBody(ArenaBody):
         if moving:  # the head leads: it turns towards the direction it walks, as a dog does
             wx, wy, stride = self._walkable(x0, y0, cx, cy)
             self.walker.move((wx, wy) if stride else (0.0, 0.0), TICK_SECONDS, self._period,
-                             heading=math.atan2(wy, wx), stride=stride or 1.0)
+                             heading=self._heading(x0, y0, math.atan2(wy, wx)),
+                             stride=stride or 1.0)
         else:
             self.walker.rest(TICK_SECONDS, self._period)
         mujoco.mj_forward(self._m, self._d)  # the noses' positions at the tick's end
@@ -267,6 +277,16 @@ class DogBody(ArenaBody):
                 return (cx, 0.0, along_x) if along_x >= along_y else (0.0, cy, along_y)
         return cx, cy, stride
 
+    def _heading(self, x: float, y: float, towards: float) -> float:
+        """The heading to hold on a move ``towards`` a direction: that direction, unless the
+        tick's turn (at most ``turn_rate`` times its walking time) would swing the footprint
+        into a wall or an obstacle; then the heading it has, walking sideways or backwards (a
+        dog turning beside a wall swung its rear into it, made no progress and read blocked)."""
+        now, params = self.walker.heading(), self.walker.params
+        reach = params.turn_rate * params.walking_seconds(TICK_SECONDS)
+        turned = now + max(-reach, min(reach, wrap_angle(towards - now)))
+        return now if self._ranging.overlaps(x, y, turned) else towards
+
     def _stride(self, x: float, y: float, direction: tuple[float, float]) -> float:
         """The longest whole number of quarter strides along ``direction`` the rangefinders
         allow, as a fraction of a whole-stride move."""
@@ -304,11 +324,11 @@ class DogBody(ArenaBody):
         _, _, yaw = self.physics.pet_pose()
         heading = (math.cos(yaw), math.sin(yaw))
         food, food_c = self._sample(noses, self._docks, self.physics.dock_radius,
-                                    self._dock_routes)
+                                    self._dock_routes, self._obstacles)
         b = self._ball_q
         ball_xy = (float(self._d.qpos[b]), float(self._d.qpos[b + 1]))
-        routes = [self._obstacles.routes(ball_xy)] if self._obstacles is not None else []
-        ball, ball_c = self._sample(noses, [ball_xy], self.settings.ball_reach, routes)
+        ball, ball_c = self._sample(noses, [ball_xy], self.settings.ball_reach,
+                                    self._ball_routes(ball_xy), self._ball_obstacles)
         self._p1 = Amplitude(sum(food) / len(food))
         self._toy = sum(ball) / len(ball)
         self._p7 = Vector(*odor.direction(noses, food_c, heading))

@@ -116,6 +116,10 @@ class GaitParams:
         half = self.period / 2
         return math.floor((seconds - self.settle - self.swing) / half + 1e-9) + 1
 
+    def walking_seconds(self, seconds: float) -> float:
+        """The walking part of a move tick of ``seconds``: to its last touchdown."""
+        return (self.steps_in(seconds) - 1) * self.period / 2 + self.swing
+
     def shortest_move(self) -> float:
         """The shortest move tick, s: two steps (one per pair) and the settle."""
         return self.period / 2 + self.swing + self.settle
@@ -263,7 +267,7 @@ def plan_move(params: GaitParams, geom: LegGeometry, seconds: float, period: flo
                          f"({params.shortest_move():.3f} s: two steps and the settle)")
     half, swing = params.period / 2, params.swing
     steps = params.steps_in(seconds)
-    stop = (steps - 1) * half + swing  # the last touchdown
+    stop = params.walking_seconds(seconds)  # the last touchdown
     total = _travel(np.array(stop), stop, params.ramp).item()
     turn = float(np.clip(turn, -params.turn_rate * stop, params.turn_rate * stop))
     along = _rotate(-params.course_lead * turn, np.asarray(direction, dtype=float))

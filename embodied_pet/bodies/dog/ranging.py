@@ -24,6 +24,8 @@ RAY_HEIGHT = 0.3
 """m above the floor: under the walls' and obstacles' tops, over the skirting and the docks."""
 DOG_GROUP, BALL_GROUP = 1, 2
 """The geom groups of the dog's and the ball's geoms (visible groups, skipped by the rays)."""
+AROUND = np.radians(np.arange(0.0, 360.0, 15.0))
+"""The rays' angles for the footprint's own place: all round it."""
 SEEN = np.array([1, 0, 0, 0, 0, 0], dtype=np.uint8)
 """The geom groups the rays see: the room's (group 0)."""
 
@@ -60,3 +62,15 @@ class Rangefinder:
             if abs(side) < self.width:  # in the footprint's way
                 free = min(free, ahead - self.length)
         return max(free, 0.0)
+
+    def overlaps(self, x: float, y: float, heading: float) -> bool:
+        """Whether the footprint centred at (x, y) and facing ``heading`` (rad) overlaps a
+        wall or an obstacle a ray sees: turning to that heading would swing the legs into it."""
+        point = np.array([x, y, RAY_HEIGHT])
+        for angle in AROUND.tolist():
+            ray = np.array([math.cos(heading + angle), math.sin(heading + angle), 0.0])
+            dist = mujoco.mj_ray(self.model, self.data, point, ray, SEEN, 1, -1, self._geom)
+            if 0 <= dist and abs(dist * math.cos(angle)) < self.length \
+                    and abs(dist * math.sin(angle)) < self.width:
+                return True
+        return False

@@ -80,8 +80,9 @@ class MujocoBody(ArenaBody):
         _check_drive(s.controller, self.physics.drive_speed_limits())
         self._controls = steps // s.control_substeps
         self._resolve(m)
-        around = s.odor_flow == "around"
-        self._odor_field(self.spec.skirting.obstacle_width * self.spec.scale if around else None)
+        margin = (self.spec.skirting.obstacle_width * self.spec.scale
+                  if s.odor_flow == "around" else None)
+        self._odor_field(margin, ball_margin=margin)
         self._start(s.battery, own_start, s.initial_play)
         self.drive_joules = 0.0  # energy the drive has drawn so far (for calibration)
         self.odor_noise = s.odor_noise  # the sensor noise now (a fault may raise it for a while)
@@ -192,10 +193,10 @@ class MujocoBody(ArenaBody):
         yaw = heading_of(*self._d.qpos[q + 3:q + 7].tolist())
         heading = (math.cos(yaw), math.sin(yaw))
         food, food_c = self._sample(noses, self._docks, self.physics.dock_radius,
-                                    self._dock_routes)
+                                    self._dock_routes, self._obstacles)
         ball_xy = self._ball_xy()
         ball, ball_c = self._sample(noses, [ball_xy], self.settings.ball_reach,
-                                    self._ball_routes(ball_xy))
+                                    self._ball_routes(ball_xy), self._ball_obstacles)
         self._p1 = Amplitude(sum(food) / len(food))
         self._toy = sum(ball) / len(ball)  # the ball's odor at the nose: playing when saturated
         self._p7 = Vector(*odor.direction(noses, food_c, heading))
@@ -206,15 +207,12 @@ class MujocoBody(ArenaBody):
         b = self._ball_q
         return self._d.qpos[b], self._d.qpos[b + 1]
 
-    def _ball_routes(self, ball: tuple[float, float]) -> list[list[float]]:
-        return [self._obstacles.routes(ball)] if self._obstacles is not None else []
-
     def _toy_at_nose(self) -> bool:
         """Whether the ball's odor saturates every nose site now (the bumper reflex asks)."""
         noses = self.physics.nose_positions().tolist()
         ball = self._ball_xy()
         return min(odor.odor(noses, [ball], self.settings.ball_reach, self.settings.odor_length,
-                             self._obstacles, self._ball_routes(ball))) >= odor.MAX_ODOR
+                             self._ball_obstacles, self._ball_routes(ball))) >= odor.MAX_ODOR
 
 
 def _check_drive(c: ControllerConfig, limits: DriveLimits) -> None:

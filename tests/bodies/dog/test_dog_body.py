@@ -8,9 +8,10 @@ import math
 import pytest
 
 from embodied_pet import config, runner
+from embodied_pet.bodies.arena import odor
 from embodied_pet.bodies.arena.models import BALL_RADIUS
 from embodied_pet.bodies.dog.body import FOOTPRINT, FREE_MOVE, SKIRTING, DogBody
-from embodied_pet.bodies.dog.quadruped import LEGS
+from embodied_pet.bodies.dog.quadruped import LEGS, place_upright
 from embodied_pet.bodies.dog.settings import ROOM_SCALE, DogSettings
 from embodied_pet.errors import ConfigError
 
@@ -86,6 +87,48 @@ def test_the_rangefinder_sees_walls_not_the_ball_nor_the_dog():
     body._d.qpos[b:b + 2] = (x + 0.8 * math.cos(0.3), y + 0.8 * math.sin(0.3))
     body.physics.forward()
     assert free.free_travel(x, y, (math.cos(0.3), math.sin(0.3))) == free.reach
+
+
+def test_the_docks_odor_keeps_the_footprint_off_an_obstacle_the_balls_does_not():
+    """Round the blocked room's wall the docks' odor takes the way the dog can walk (its
+    footprint's corner off the wall); the ball's comes straight from the ball: a ball 0.7 m
+    below the wall is within the dog's reach, and a nose beside it smells it saturated."""
+    body = DogBody(DogSettings(room="blocked"), seed=0)
+    assert body._obstacles.grown[0][1][0] == pytest.approx(-1.3 - math.hypot(*FOOTPRINT))
+    ball, nose = (-2.5, -2.0), (-2.5, -2.15)
+    reach, length = body.settings.ball_reach, body.settings.odor_length
+    near = odor.odor([nose], [ball], reach, length, body._ball_obstacles, body._ball_routes(ball))
+    assert near == [odor.MAX_ODOR]
+    docks_way = odor.odor([nose], [ball], reach, length, body._obstacles,
+                          [body._obstacles.routes(ball)])
+    assert docks_way[0] < 0.8 * odor.MAX_ODOR  # inside the docks' margin it would seem far
+
+
+def test_the_footprint_overlaps_a_wall_it_would_turn_into():
+    body = DogBody(DogSettings(start="room"), seed=0)
+    x = body.spec.size[0] / 2 - 0.8  # 0.8 m off the east wall: clear aside, not ahead
+    assert FOOTPRINT[1] < 0.8 < FOOTPRINT[0]
+    assert not body._ranging.overlaps(x, 0.0, math.pi / 2)  # side on
+    assert body._ranging.overlaps(x, 0.0, 0.0)  # facing it
+    assert body._ranging.overlaps(x, 0.0, math.pi)  # its back to it
+    assert body._ranging.overlaps(x, 0.0, math.pi / 4)  # a corner of the footprint in it
+    assert not body._ranging.overlaps(0.0, 0.0, math.pi / 4)  # in the open
+
+
+def test_a_turn_that_would_swing_its_legs_into_a_wall_keeps_the_heading():
+    """Side on to a wall 0.95 m off, a tick's turn towards the west (62 degrees of it) would
+    swing its rear into the wall: it walks that way holding its heading (sideways); a small
+    turn it makes, and in the open it turns as it walks."""
+    body = DogBody(DogSettings(start="room"), seed=0)
+    x = body.spec.size[0] / 2 - 0.95
+    place_upright(body.physics, body.prefix, x, 0.0, math.pi / 2)
+    now = body.walker.heading()
+    assert now == pytest.approx(math.pi / 2, abs=1e-6)
+    assert body._heading(x, 0.0, math.pi) == now  # to the west: its rear would meet the wall
+    assert body._heading(x, 0.0, 0.0) == now  # to the east: its front would
+    assert body._heading(x, 0.0, now + 0.2) == now + 0.2
+    place_upright(body.physics, body.prefix, 0.0, 0.0, math.pi / 2)
+    assert body._heading(0.0, 0.0, math.pi) == math.pi
 
 
 @pytest.mark.parametrize("x, y", [(0.3, -1), (1, -1), (-1, 1), (-1, 0.5)])
