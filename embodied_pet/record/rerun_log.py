@@ -49,6 +49,8 @@ EVENT_LEVELS = {"conflict": L.WARN, "adaptation": L.INFO, "step_failed": L.ERROR
 SOLID = FillMode.Solid
 FLUSH_SECONDS = 10.0
 """How long finishing a recording waits for rerun to write what it holds to recording.rrd."""
+FLUSH_SLICE_SECONDS = 0.5
+"""How long one wait for a flush lasts before the file's growth and the file system are asked."""
 ABORT_FLUSH_SECONDS = 1.0
 """How long aborting one waits (its file is deleted anyway)."""
 RRD_FOOTER_MAGIC = b"RRF2FOOT"
@@ -340,21 +342,29 @@ class RerunRecorder:
 def _close(rec: rr.RecordingStream, timeout: float, path: Path | None = None) -> str | None:
     """Flushes and closes a recording stream; returns why rerun could not write it, or None.
 
-    A flush that times out while ``path`` still grows (a slow disk) is waited for again. When
-    rerun's file writer has failed (a full disk), whatever flushes the stream again waits for
-    good (rerun 0.41): ``disconnect``, the stream's destructor and rerun's exit hook, which
-    also ignore signals. Such a stream is abandoned: kept alive, and rerun's exit hook removed,
-    which leaves a user's own recordings in this process to be closed by the user.
+    The flush is waited for in slices of :data:`FLUSH_SLICE_SECONDS`. After a slice in which
+    ``path`` did not grow, the wait ends at once when the file system says why a write fails
+    (a full disk, the file size limit: rerun's writer has failed, and its flush never returns;
+    waiting out ``timeout`` twice made a full disk take 20 s to report), else once ``timeout``
+    has passed without growth (a slow disk is waited for). When rerun's file writer has failed,
+    whatever flushes the stream again waits for good (rerun 0.41): ``disconnect``, the stream's
+    destructor and rerun's exit hook, which also ignore signals. Such a stream is abandoned:
+    kept alive, and rerun's exit hook removed, which leaves a user's own recordings in this
+    process to be closed by the user.
     """
-    size = _size(path)
+    size, still = _size(path), 0.0
+    wait = min(FLUSH_SLICE_SECONDS, timeout)
     while True:
         try:
-            rec.flush(timeout_sec=timeout)
+            rec.flush(timeout_sec=wait)
             break
         except Exception as exc:  # noqa: BLE001 - rerun raises RuntimeError, its text says why
             now = _size(path)
-            grown, size = now > size, now
-            if not grown:
+            if now > size:
+                size, still = now, 0.0
+                continue
+            still += wait
+            if still >= timeout or (path is not None and write_failure(path) is not None):
                 ctypes.pythonapi.Py_IncRef(ctypes.py_object(rec))
                 rr.unregister_shutdown()
                 return str(exc)

@@ -4,6 +4,7 @@ about the spaces, and PPO's MultiInputPolicy learns with no wrapper (the ``rl`` 
 
 from __future__ import annotations
 
+import importlib.util
 import math
 import warnings
 from pathlib import Path
@@ -16,12 +17,10 @@ from embodied_pet.envs.policy_table import as_policy
 
 WITHOUT = ("Stable-Baselines3 is not installed: pip install 'torch==2.13.0+cpu' and then "
            "pip install -e '.[test,rl]' (the rl extra)")
-pytest.importorskip("stable_baselines3", reason=WITHOUT)
-torch = pytest.importorskip("torch", reason=WITHOUT)
-
-from stable_baselines3 import PPO
-from stable_baselines3.common.env_checker import check_env
-from stable_baselines3.common.monitor import Monitor
+if not all(importlib.util.find_spec(name) for name in ("stable_baselines3", "torch")):
+    pytest.skip(WITHOUT, allow_module_level=True)
+# Stable-Baselines3 and torch (2 s to import) are imported by the tests that use them, not when
+# the suite is collected: every pytest-xdist worker collects every module.
 
 BODIES = ["grid", "mujoco"]
 DISC = f"{Path(__file__).resolve().parents[2] / 'examples' / 'disc'}:BODY"  # a plug-in body
@@ -31,6 +30,8 @@ TICKS = 200  # short episodes, so PPO's 2048 steps see resets
 @pytest.fixture(autouse=True)
 def one_torch_thread():
     """Torch's default threads make PPO ~20x slower on a busy 2-core machine."""
+    import torch
+
     threads = torch.get_num_threads()
     torch.set_num_threads(1)
     yield
@@ -43,6 +44,8 @@ def one_torch_thread():
     pytest.param("grid", {"reward": "drive_reduction"}, id="grid-drive_reduction"),
     pytest.param(DISC, {}, id="plug-in")])
 def test_stable_baselines3s_env_checker_passes_with_no_warning(body: str, kwargs: dict) -> None:
+    from stable_baselines3.common.env_checker import check_env
+
     env = gymnasium.make(ENV_ID, body=body, ticks=50, **kwargs)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -55,6 +58,9 @@ def test_stable_baselines3s_env_checker_passes_with_no_warning(body: str, kwargs
 @pytest.mark.slow
 @pytest.mark.parametrize("body", BODIES)
 def test_ppo_with_the_multi_input_policy_learns_2048_steps(body: str) -> None:
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.monitor import Monitor
+
     env = Monitor(gymnasium.make(ENV_ID, body=body, ticks=TICKS), info_keywords=("mean_drive",))
     model = PPO("MultiInputPolicy", env, n_steps=512, batch_size=128, n_epochs=4, seed=0,
                 device="cpu")
