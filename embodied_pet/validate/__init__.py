@@ -28,6 +28,7 @@ from embodied_pet.config.checks import integer
 from embodied_pet.core.library import LibraryError
 from embodied_pet.errors import ConfigError, Interrupted
 from embodied_pet.libraries import DEFAULT_LIBRARY
+from embodied_pet.preload import preload
 from embodied_pet.validate.backends import check_backend, run_jobs
 from embodied_pet.validate.criteria import (
     DEFAULT_CRITERIA,
@@ -251,6 +252,8 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DE
         if progress is not None:
             progress(finished, len(jobs))
 
+    if out is not None:  # the report's figures need matplotlib (a 10-tick sweep spent a quarter
+        preload("embodied_pet.validate.plots")  # of its 1.9 s importing it after its episode)
     results = run_jobs(jobs, backend, workers, ray_address, note)
     report = Report(library, jobs, results, chosen, parity_margin, parity == "fail")
     if out is not None:
