@@ -90,7 +90,7 @@ def _add_video(p: argparse.ArgumentParser) -> None:
                    help="without a speed, a video frame every K ticks (default 1)")
     v.add_argument("--speed", type=float,
                    help="playback speed: simulated seconds per video second, frames at their "
-                        "true simulated times inside the ticks (1: real time; default 10)")
+                        "true simulated times inside the ticks (1: real time; default 20)")
     v.add_argument("--video-ticks", help="record only the ticks A <= t < B, e.g. 40:60")
     v.add_argument("--quality", help="render quality: fast (default: no MSAA, no shadows), "
                                      "balanced (shadows) or high (4x MSAA and shadows)")

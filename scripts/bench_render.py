@@ -287,7 +287,7 @@ def main() -> None:
     if not args.no_showcase:
         results["showcase_s"] = showcase_seconds()
         print(f"showcase (embodied-pet run, defaults): {results['showcase_s']:.1f} s wall "
-              "(aim: within 60 s on 2 cores)")
+              "(aim: within 30 s on 2 cores)")
     results["load_at_end"] = os.getloadavg()[0]
     print(f"load average at the end {results['load_at_end']:.1f}")
     if args.record:

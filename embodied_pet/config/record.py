@@ -45,7 +45,7 @@ class RecordSettings:
     size: tuple[int, int] = (640, 480)
     fps: float = 30
     video_every: int = 1
-    speed: float | None = 10.0
+    speed: float | None = 20.0
     video_ticks: tuple[int, int] | None = None
     quality: str = "fast"
     rerun: bool = True
