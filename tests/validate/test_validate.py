@@ -262,9 +262,13 @@ def test_the_example_library_runs_and_explains(tmp_path, body):
         in res.stdout
     assert "S5  goal curiosity is 0" in res.stdout and "p8 is matches(p9)  ->  S3" in res.stdout
     out = tmp_path / "run"
-    ticks = "1000" if body == "dog" else "400"  # the dog's long plays: explore first wins at 881
+    extra: list[str] = []
+    if body == "dog":  # its long plays: from play's default start explore first wins at 881
+        (tmp_path / "dog.json").write_text('{"dog": {"initial_play": 0.0}}')  # at 361
+        extra = ["--config", str(tmp_path / "dog.json")]
+    ticks = "500" if body == "dog" else "400"
     res = cli("run", "--library", str(EXAMPLE), "--body", body, "--ticks", ticks, "--out",
-              str(out), "--no-video", "--no-rerun", "--quiet")
+              str(out), "--no-video", "--no-rerun", "--quiet", *extra)
     assert res.returncode == 0, res.stderr
     header = (out / "episode.csv").read_text().splitlines()[0].split(",")
     assert header[2:8] == ["hunger", "play", "curiosity", "hunger_active", "play_active",
