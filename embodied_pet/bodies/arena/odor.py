@@ -172,9 +172,13 @@ class Obstacles:
         sources = self.ports(source)
         best = math.inf
         for (px, py), extra in self.ports(point):
+            seen = False
             for (sx, sy), at_source in sources:
                 if self.visible((px, py), (sx, sy)):
                     best = min(best, math.hypot(px - sx, py - sy) + extra + at_source)
+                    seen = True
+            if seen and len(sources) == 1:  # no way round a corner is shorter than straight
+                continue
             best = min(best, extra + min((math.hypot(px - c[0], py - c[1]) + r
                                           for c, r in zip(self.corners, routes, strict=True)
                                           if r < math.inf and self.visible((px, py), c)),
