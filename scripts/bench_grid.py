@@ -54,7 +54,7 @@ def episode_rate(ticks: int, seed: int) -> float:
     return ticks / (time.perf_counter() - start)
 
 
-def library_tree(library: StepLibrary) -> tuple[list[tuple[str, list[Any]]], int]:
+def library_tree(library: StepLibrary) -> tuple[tuple[str, list[Any]], int]:
     """The library's hierarchy as nested (kind, children) pairs, py_trees' shape: a Selector
     over the processes, per process a Sequence of its trigger and its path's steps, per step a
     Sequence of its goal, its anticipations and its child steps; and the number of nodes."""
@@ -69,7 +69,7 @@ def library_tree(library: StepLibrary) -> tuple[list[tuple[str, list[Any]]], int
         return 1 + sum(count(c) for c in node[1])
 
     root = ("selector", processes)
-    return [root], count(root)
+    return root, count(root)
 
 
 def py_trees_rate(ticks: int, library: StepLibrary) -> tuple[float, int]:
@@ -103,7 +103,7 @@ def py_trees_rate(ticks: int, library: StepLibrary) -> tuple[float, int]:
         cls = py_trees.composites.Selector if kind == "selector" else py_trees.composites.Sequence
         return cls(f"n{next(names)}", memory=False, children=made)
 
-    (root_shape,), nodes = library_tree(library)
+    root_shape, nodes = library_tree(library)
     root = build(root_shape)
     for _ in range(500):
         root.tick_once()
