@@ -96,7 +96,10 @@ class Obstacles:
 
     def visible(self, p: Point, q: Point) -> bool:
         """Whether the segment from ``p`` to ``q`` misses every grown obstacle's interior."""
-        return all(_inside(bounds, p, q) <= 1e-12 for bounds in self.grown)
+        for bounds in self.grown:  # a loop, not all(...): this runs per nose and corner a tick
+            if _inside(bounds, p, q) > 1e-12:
+                return False
+        return True
 
     def out(self, p: Point) -> tuple[tuple[float, float], float]:
         """``p`` moved straight out to the edge of the grown obstacle it lies in (the nearest
@@ -150,8 +153,13 @@ class Obstacles:
         :meth:`distance`; compute it once per source position."""
         n = len(self.corners)
         ports = self.ports(source)
-        best = [min((math.hypot(c[0] - q[0], c[1] - q[1]) + extra for q, extra in ports
-                     if self.visible(c, q)), default=math.inf) for c in self.corners]
+        if len(ports) == 1:  # outside the margins, or leaving by the nearest face
+            (q, extra), = ports
+            best = [math.hypot(c[0] - q[0], c[1] - q[1]) + extra if self.visible(c, q)
+                    else math.inf for c in self.corners]
+        else:
+            best = [min((math.hypot(c[0] - q[0], c[1] - q[1]) + extra for q, extra in ports
+                         if self.visible(c, q)), default=math.inf) for c in self.corners]
         heap = [(d, i) for i, d in enumerate(best) if d < math.inf]
         heapq.heapify(heap)
         done = [False] * n
