@@ -327,18 +327,22 @@ def _validate(args: argparse.Namespace) -> int:
 
 def _run(args: argparse.Namespace) -> int:
     from embodied_pet import runner
+    from embodied_pet.runner.figure_process import FigureProcess
 
     cfg = resolve_config(args)
     kind = config_mod.body_kind(cfg)
     _select_gl(cfg, [kind])
     out = args.out or Path("runs") / (
         f"{kind.name}-seed{cfg['seed']}-{time.strftime('%Y%m%d-%H%M%S')}")
+    figures = FigureProcess()  # matplotlib imports there while the episode runs here
     bar = _Progress(args.quiet, "tick", f"{kind.name} pet", cfg["ticks"])
     try:
         ep = runner.run(cfg, out, recorders=runner.recorders_for(cfg), progress=bar.at,
-                        keep_failed=args.keep_failed, unique=args.out is None)
+                        keep_failed=args.keep_failed, unique=args.out is None,
+                        figures=figures.draw)
     finally:
         bar.close()
+        figures.close()
     assert ep.folder is not None
     out = ep.folder
     try:

@@ -167,9 +167,17 @@ def _draw_fig4(series: Series, thresholds: Mapping[str, Sequence[float]], path: 
         ax.set_yticks([0, 1])
         ax.set_ylabel(trigger_label(name))
     axes[-1].set_xlabel("tick")
-    fig.tight_layout()
+    _margins(fig, left=0.75, right=0.12, bottom=0.5, top=0.35)
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _margins(fig: Any, left: float, right: float, bottom: float, top: float) -> None:
+    """Fixed margins round the axes, in inches: what ``tight_layout`` finds for these figures'
+    labels (a 0-1 axis, two-line row labels), without the extra draw it costs (0.1 s)."""
+    w, h = fig.get_size_inches()
+    fig.subplots_adjust(left=left / w, right=1 - right / w, bottom=bottom / h, top=1 - top / h,
+                        hspace=0.12)
 
 
 def fig5_occurrences(counts: Occurrences, food: Sequence[tuple[float, float]],
@@ -207,6 +215,6 @@ def fig5_occurrences(counts: Occurrences, food: Sequence[tuple[float, float]],
     ax.set_aspect("equal")
     ax.legend(loc="upper right", fontsize=8)
     ax.set_title(title or "Occurrences of eating and playing")
-    fig.tight_layout()
+    _margins(fig, left=0.55, right=0.15, bottom=0.4, top=0.35)
     fig.savefig(path, dpi=110)
     plt.close(fig)

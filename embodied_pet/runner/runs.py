@@ -13,12 +13,13 @@ from embodied_pet import interrupts
 from embodied_pet.bodies.contract import Folder
 from embodied_pet.record.watch import Recorder
 from embodied_pet.runner.episode import Episode, build, failure, resolved_config, step
+from embodied_pet.runner.figure_process import FigureJob, draw
 from embodied_pet.runner.folder import RunFolder
 
 
 def run(cfg: dict[str, Any], out: str | Path, recorders: Sequence[Recorder] = (),
         progress: Callable[[int], None] | None = None, keep_failed: bool = False,
-        unique: bool = False) -> Episode:
+        unique: bool = False, figures: Callable[[FigureJob], None] = draw) -> Episode:
     """Run an episode and write its folder; nothing reaches ``out`` if anything fails.
 
     The episode table and the trace stream to their files in the run's temporary folder as the
@@ -32,6 +33,7 @@ def run(cfg: dict[str, Any], out: str | Path, recorders: Sequence[Recorder] = ()
         keep_failed: keep a failed run's partial folder as ``<out>.failed/`` with the trace so
             far and ``failure.json``.
         unique: if ``out`` exists or another run holds it, write ``<out>-2``, ``<out>-3``...
+        figures: draws the figures (see :func:`write_artifacts`).
 
     Returns:
         The episode; ``episode.folder`` is the run folder written.
@@ -57,7 +59,7 @@ def run(cfg: dict[str, Any], out: str | Path, recorders: Sequence[Recorder] = ()
                 rec.finish(ep)
             table_sink.close()
             trace_sink.close()
-            write_artifacts(ep, folder)
+            write_artifacts(ep, folder, figures)
         except BaseException as exc:
             with interrupts.critical():  # a second signal does not cut the clean-up short
                 for rec in started:
@@ -98,20 +100,22 @@ class ArtifactFolder(Folder, Protocol):
     def write_json(self, name: str, data: Any) -> Path: ...
 
 
-def write_artifacts(ep: Episode, folder: ArtifactFolder) -> None:
+def write_artifacts(ep: Episode, folder: ArtifactFolder,
+                    figures: Callable[[FigureJob], None] = draw) -> None:
     """config.json, the figures (from the streamed episode.csv) and what the body adds
-    (model.xml); episode.csv and trace.jsonl are already written."""
-    from embodied_pet.runner.figures import fig4_needs, fig5_occurrences, fig5_title, read_episode
+    (model.xml); episode.csv and trace.jsonl are already written.
 
+    Args:
+        figures: draws Fig. 4 and Fig. 5 (here, by default; ``embodied-pet run`` passes a
+            :class:`FigureProcess`'s ``draw``, which draws them in a process started earlier).
+    """
     folder.write_json("config.json", resolved_config(ep))
-    body_name = ep.body_name
-    processes = [(p.name, p.need, p.activity) for p in ep.library.processes]
     geo = ep.body.figure_geometry()
-    series, counts = read_episode(folder.file("episode.csv"), processes, geo["cell"])
-    fig4_needs(series, ep.thresholds, folder.file("fig4_needs.png"),
-               title=f"Needs and process triggers ({body_name} pet, seed {ep.config['seed']})",
-               processes=processes)
-    fig5_occurrences(counts, geo["food"], geo["extent"], folder.file("fig5_occurrences.png"),
-                     walls=geo["walls"], title=fig5_title(processes, body_name),
-                     processes=processes)
+    figures(FigureJob(
+        episode=folder.file("episode.csv"),
+        processes=[(p.name, p.need, p.activity) for p in ep.library.processes],
+        cell=geo["cell"], thresholds={k: list(v) for k, v in ep.thresholds.items()},
+        food=geo["food"], extent=geo["extent"], walls=geo["walls"],
+        fig4=folder.file("fig4_needs.png"), fig5=folder.file("fig5_occurrences.png"),
+        body=ep.body_name, seed=ep.config["seed"]))
     ep.body.write_artifacts(folder)

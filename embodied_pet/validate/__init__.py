@@ -18,18 +18,16 @@ import math
 import re
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from embodied_pet import config as config_mod
-from embodied_pet import plugins
 from embodied_pet.bodies import registry
 from embodied_pet.bodies.kind import DEFAULT_ROOM, BodyKind
 from embodied_pet.config.checks import integer
-from embodied_pet.core.library import LibraryError
-from embodied_pet.errors import ConfigError, Interrupted
+from embodied_pet.errors import ConfigError
 from embodied_pet.libraries import DEFAULT_LIBRARY
 from embodied_pet.preload import preload
-from embodied_pet.validate.backends import check_backend, run_jobs
+from embodied_pet.validate.backends import Workers, check_backend, default_workers, run_jobs
 from embodied_pet.validate.criteria import (
     DEFAULT_CRITERIA,
     Criterion,
@@ -38,11 +36,8 @@ from embodied_pet.validate.criteria import (
     step_columns,
     unknown_metrics,
 )
-from embodied_pet.validate.jobs import MAX_EPISODES, Job, make_jobs
+from embodied_pet.validate.jobs import MAX_EPISODES, Job, make_jobs, probe_job
 from embodied_pet.validate.report import Report
-
-if TYPE_CHECKING:
-    from embodied_pet.runner import Episode
 
 __all__ = ["MAX_EPISODES", "Criterion", "Report", "parse_seeds", "validate"]
 
@@ -130,42 +125,24 @@ def _check_sweep(bodies: Sequence[str], rooms: Sequence[str], seeds: Sequence[in
     return kinds
 
 
-def _probe(jobs: list[Job]) -> dict[str, dict[str, Any]]:
+def _probe(jobs: list[Job], workers: Workers | None) -> dict[str, dict[str, Any]]:
     """Check each (body, room)'s configuration as its episodes run it (with the sweep's ticks: a
     fault at tick 20 of 60 is fine) and that it builds with the library (exit 2 before any
     episode runs); return, per body, the metrics of its first tick (which names the metrics
-    criteria may use)."""
-    from embodied_pet import metrics, runner
-
+    criteria may use). The started ``workers`` probe (see :class:`Workers`); without them
+    (Ray), this process does."""
+    probes = _probes(jobs)
+    rows = workers.probed() if workers is not None else [probe_job(j) for j in probes]
     names: dict[str, dict[str, Any]] = {}
-    for job in {(j.body, j.room): j for j in jobs}.values():
-        ep = _first_tick(job)
-        if ep is None or job.body in names:
-            continue
-        rows = metrics.read_rows(ep.table.to_csv())
-        names[job.body] = metrics.episode_metrics(
-            rows, ep.trace.events, runner.resolved_config(ep)["room"],
-            metrics.processes_of(ep.library))
+    for job, row in zip(probes, rows, strict=True):
+        if row is not None and job.body not in names:
+            names[job.body] = row
     return names
 
 
-def _first_tick(job: Job) -> Episode | None:
-    """The job's episode, its configuration checked, built and run for one tick; None when a
-    plug-in's own code raises there (its episodes then fail as rows that name it)."""
-    from embodied_pet import runner
-
-    cfg = config_mod.validate(job.config)
-    try:
-        ep = runner.build(cfg)
-        runner.step(ep)
-        ep.agent.close()
-    except (ConfigError, LibraryError, Interrupted):
-        raise
-    except BaseException as exc:  # a plug-in may raise anything, even SystemExit
-        if plugins.blame(exc) is None:
-            raise
-        return None
-    return ep
+def _probes(jobs: list[Job]) -> list[Job]:
+    """The first job of each (body, room)."""
+    return list({(j.body, j.room): j for j in jobs}.values())
 
 
 def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DEFAULT_BODIES,
@@ -231,8 +208,26 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DE
         chosen = load_criteria(criteria, list(room_names), room_names)
     else:
         chosen = tuple(criteria)
+    pool = (Workers(min(workers or default_workers(), len(jobs)), _probes(jobs))
+            if backend == "process" else None)  # the workers start while this process goes on
+    if out is not None:  # the report's figures need matplotlib (a 10-tick sweep spent a quarter
+        preload("embodied_pet.validate.plots")  # of its 1.9 s importing it after its episode)
+    if pool is None:
+        return _sweep(library, jobs, chosen, pool, backend, workers, ray_address, base, videos,
+                      out, parity_margin, parity, progress)
+    with pool:
+        return _sweep(library, jobs, chosen, pool, backend, workers, ray_address, base, videos,
+                      out, parity_margin, parity, progress)
+
+
+def _sweep(library: str, jobs: list[Job], chosen: tuple[Criterion, ...], pool: Workers | None,
+           backend: str, workers: int | None, ray_address: str | None, base: dict[str, Any],
+           videos: str, out: str | Path | None, parity_margin: float, parity: str,
+           progress: Callable[[int, int], None] | None) -> Report:
+    """:func:`validate` once its input is checked and its workers start: probe, check the
+    criteria's metrics, run the episodes, write the report."""
     steps = [s.name for s in config_mod.library(base).steps()]
-    for body, row in _probe(jobs).items():
+    for body, row in _probe(jobs, pool).items():
         scoped = [c for c in chosen if c.body in (None, body)]
         step_names = step_columns((), steps)
         names = {**row, **step_names}
@@ -252,9 +247,7 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DE
         if progress is not None:
             progress(finished, len(jobs))
 
-    if out is not None:  # the report's figures need matplotlib (a 10-tick sweep spent a quarter
-        preload("embodied_pet.validate.plots")  # of its 1.9 s importing it after its episode)
-    results = run_jobs(jobs, backend, workers, ray_address, note)
+    results = run_jobs(jobs, backend, workers, ray_address, note, pool)
     report = Report(library, jobs, results, chosen, parity_margin, parity == "fail")
     if out is not None:
         from embodied_pet.runner.folder import RunFolder

@@ -22,10 +22,10 @@ import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from typing import Any
+from typing import Any, Self
 
 from embodied_pet.errors import ConfigError
-from embodied_pet.validate.jobs import Job, run_job
+from embodied_pet.validate.jobs import Job, probe_job, run_job
 
 BACKENDS = ("process", "ray")
 Result = dict[str, Any]
@@ -48,8 +48,72 @@ def default_workers() -> int:
         return os.cpu_count() or 1
 
 
+class Workers:
+    """A sweep's process pool, started before anything else of the sweep runs: each worker
+    starts once (a fresh interpreter importing the package, the engine and the library: most of
+    a short episode's cost) and probes a (body, room) of the sweep while the parent goes on,
+    then runs the sweep's episodes (:func:`run_jobs` with ``pool``). A context manager: leaving
+    it stops the workers if the sweep did not take them.
+
+    Args:
+        size: the workers (the sweep's worker count, at most its episodes).
+        probes: the jobs to probe, one per (body, room); each worker is given one (cycling
+            through them), so every worker starts at once and has imported a body's code.
+    """
+
+    def __init__(self, size: int, probes: Sequence[Job]) -> None:
+        self.size = size
+        self._probes = list(probes)
+        self._pool: ProcessPoolExecutor | None = _new_pool(size)
+        with spawnable_main():  # a spawned worker starts at its first submit
+            self._futures = [self._pool.submit(probe_job, self._probes[i % len(self._probes)])
+                             for i in range(max(size, len(self._probes)))]
+
+    def probed(self) -> list[Result | None]:
+        """Each probe's first-tick metrics, in ``probes``' order; None where a plug-in's code
+        raised or killed its worker. Raises what a probe raised (bad input, a bug)."""
+        out: list[Result | None] = []
+        for future in self._futures[:len(self._probes)]:
+            try:
+                out.append(future.result())
+            except BrokenProcessPool:
+                out.append(None)
+            except KeyboardInterrupt:  # Ctrl-C, a stop signal: the workers are stopped at once
+                self.close(at_once=True)
+                raise
+            except BaseException:  # bad input (exit 2): the probes under way finish first, so
+                self.close()  # the pool ends cleanly (no semaphore left to multiprocessing)
+                raise
+        wait(self._futures)
+        if any(isinstance(f.exception(), BrokenProcessPool) for f in self._futures):
+            self.close()  # the sweep starts a fresh pool
+        return out
+
+    def take(self) -> ProcessPoolExecutor | None:
+        """The pool, handed to the sweep once (None if it broke)."""
+        pool, self._pool = self._pool, None
+        return pool
+
+    def close(self, at_once: bool = False) -> None:
+        """End the workers, unless the sweep took them: after the tasks under way (``at_once``:
+        now, as Ctrl-C does)."""
+        if self._pool is not None:
+            if at_once:
+                _stop(self._pool)
+            else:
+                self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(self, kind: type[BaseException] | None, *exc: object) -> None:
+        self.close(at_once=kind is not None and issubclass(kind, KeyboardInterrupt))
+
+
 def run_jobs(jobs: Sequence[Job], backend: str = "process", workers: int | None = None,
-             ray_address: str | None = None, progress: Progress | None = None) -> list[Result]:
+             ray_address: str | None = None, progress: Progress | None = None,
+             pool: Workers | None = None) -> list[Result]:
     """Run every job; one result per job, in job order.
 
     Args:
@@ -59,11 +123,12 @@ def run_jobs(jobs: Sequence[Job], backend: str = "process", workers: int | None 
             it starts, or the cap on episodes in flight on a cluster at ``ray_address``.
         ray_address: a Ray cluster to connect to; None starts a local one (Ray only).
         progress: called with each result as it arrives.
+        pool: the started workers (``process`` only; see :class:`Workers`).
     """
     workers = workers or default_workers()
     note = progress or (lambda _r: None)
     if backend == "process":
-        results = _run_pool(list(jobs), workers, note)
+        results = _run_pool(list(jobs), workers, note, None if pool is None else pool.take())
     elif backend == "ray":
         results = _run_ray(list(jobs), workers, ray_address, note)
     else:
@@ -76,9 +141,11 @@ def _crashed(job: Job, why: str) -> Result:
             "wall_s": 0.0}
 
 
-def _run_pool(jobs: list[Job], workers: int, note: Progress) -> dict[int, Result]:
-    """A spawned process pool; after a worker dies, the jobs that were in its queue are re-run
-    one at a time in a fresh process, so only the job that kills its process fails."""
+def _run_pool(jobs: list[Job], workers: int, note: Progress,
+              started: ProcessPoolExecutor | None = None) -> dict[int, Result]:
+    """A spawned process pool (``started``, else a new one); after a worker dies, the jobs that
+    were in its queue are re-run one at a time in a fresh process, so only the job that kills
+    its process fails."""
     results: dict[int, Result] = {}
     todo, suspects = jobs, list[Job]()
     while todo or suspects:
@@ -89,7 +156,8 @@ def _run_pool(jobs: list[Job], workers: int, note: Progress) -> dict[int, Result
                 results[j.index] = _crashed(j, "it died again when run alone")
                 note(results[j.index])
             continue
-        lost = _pool_round(todo, workers, results, note)
+        lost = _pool_round(todo, workers, results, note, started)
+        started = None
         # the pool hands jobs out in order, at most workers + 1 ahead: those are the suspects
         suspects, todo = lost[:workers + 1], lost[workers + 1:]
     return results
@@ -113,17 +181,20 @@ def spawnable_main() -> Iterator[None]:
 
 
 def _pool_round(jobs: list[Job], workers: int, results: dict[int, Result],
-                note: Progress) -> list[Job]:
+                note: Progress, started: ProcessPoolExecutor | None = None) -> list[Job]:
     """Run ``jobs`` in one pool; return the jobs whose worker died (none if the pool held)."""
     with spawnable_main():
-        return _pool(jobs, workers, results, note)
+        return _pool(jobs, started or _new_pool(min(workers, len(jobs))), results, note)
 
 
-def _pool(jobs: list[Job], workers: int, results: dict[int, Result],
-          note: Progress) -> list[Job]:
-    pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)),
-                               mp_context=multiprocessing.get_context("spawn"),
+def _new_pool(workers: int) -> ProcessPoolExecutor:
+    """A pool of spawned workers, each started by :func:`worker_init`."""
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
                                initializer=worker_init, initargs=(os.getpid(),))
+
+
+def _pool(jobs: list[Job], pool: ProcessPoolExecutor, results: dict[int, Result],
+          note: Progress) -> list[Job]:
     lost: list[Job] = []
     try:
         futures: dict[Future[Result], Job] = {pool.submit(run_job, job): job for job in jobs}

@@ -19,6 +19,7 @@ from typing import Any
 from embodied_pet import config, metrics, plugins
 from embodied_pet.bodies import registry
 from embodied_pet.bodies.kind import BodyKind
+from embodied_pet.core.library import LibraryError
 from embodied_pet.errors import ConfigError, Interrupted
 
 MAX_EPISODES = 100_000
@@ -114,6 +115,29 @@ def run_job(job: Job) -> dict[str, Any]:
     except BaseException as exc:  # noqa: BLE001 - any failure of the episode is its result,
         return {"index": job.index, "error": error_text(exc),  # a plug-in's sys.exit too
                 "wall_s": time.perf_counter() - start}
+
+
+def probe_job(job: Job) -> dict[str, Any] | None:
+    """The job's configuration checked as its episode runs it, the episode built with the
+    library and run for one tick: the metrics of that tick (which name the metrics criteria may
+    use); None when a plug-in's own code raises there (its episodes then fail as rows that name
+    it). Raises ``ConfigError`` or ``LibraryError`` for bad input, and a bug of ours as it is."""
+    from embodied_pet import runner
+
+    cfg = config.validate(job.config)
+    try:
+        ep = runner.build(cfg)
+        runner.step(ep)
+        ep.agent.close()
+    except (ConfigError, LibraryError, Interrupted):
+        raise
+    except BaseException as exc:  # a plug-in may raise anything, even SystemExit
+        if plugins.blame(exc) is None:
+            raise
+        return None
+    rows = metrics.read_rows(ep.table.to_csv())
+    return metrics.episode_metrics(rows, ep.trace.events, runner.resolved_config(ep)["room"],
+                                   metrics.processes_of(ep.library))
 
 
 def error_text(exc: BaseException) -> str:

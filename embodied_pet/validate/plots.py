@@ -3,6 +3,7 @@ need's level, ticks to the goal per step and body, each process's efficiency per
 
 from __future__ import annotations
 
+import functools
 import math
 from collections import defaultdict
 from pathlib import Path
@@ -15,6 +16,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from embodied_pet.colours import hex_colour
+from embodied_pet.side_by_side import side_by_side
 
 DPI = 90
 
@@ -127,11 +129,10 @@ FIGURES = (("steps reaching their goal per body", "success.png", success_heatmap
 
 
 def write_all(report: Any, folder: Path) -> list[tuple[str, Path]]:
-    """Every figure the report has data for, as PNG files in ``folder``."""
+    """Every figure the report has data for, as PNG files in ``folder``, drawn side by side
+    (:func:`~embodied_pet.side_by_side.side_by_side`)."""
     folder.mkdir(parents=True, exist_ok=True)
-    out = []
-    for name, filename, draw in FIGURES:
-        path = folder / filename
-        if draw(report, path):
-            out.append((name, path))
-    return out
+    pieces = [functools.partial(draw, report, folder / filename) for _, filename, draw in FIGURES]
+    drawn = side_by_side(pieces)  # each figure in a forked helper at the same time
+    return [(name, folder / filename)
+            for (name, filename, _), done in zip(FIGURES, drawn, strict=True) if done]

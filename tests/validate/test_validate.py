@@ -274,3 +274,28 @@ def test_the_example_library_runs_and_explains(tmp_path, body):
     assert header[2:8] == ["hunger", "play", "curiosity", "hunger_active", "play_active",
                            "explore_active"]
     assert "explore/S5/S3:p" in (out / "episode.csv").read_text()
+
+
+def test_a_body_that_kills_its_process_in_the_probe_costs_only_its_episodes(tmp_path):
+    """The probe runs in a worker: the worker dies, not the sweep; seed 1's episode is a row
+    saying its worker crashed, seed 0 runs, and the report is written (exit 1)."""
+    out = tmp_path / "v"
+    res = cli("validate", "--bodies", str(LIBS / "dies_on_odd_seeds.py"), "--seeds", "0-1",
+              "--ticks", "50", "--workers", "2", "--out", str(out), "--quiet")
+    assert res.returncode == 1, res.stderr
+    rows = (out / "episodes.csv").read_text().splitlines()[1:]
+    assert rows[0].startswith("diegrid,open,0,ok,"), rows
+    assert rows[1].startswith("diegrid,open,1,error,the worker process crashed running "
+                              "diegrid-open-seed1"), rows
+
+
+def test_the_workers_probe_the_bodies_and_this_process_imports_no_engine():
+    """Each worker starts while the parent goes on and probes a (body, room) there: a MuJoCo
+    sweep's parent never imports mujoco (it did, to build the probe's episode)."""
+    code = ("import sys; from embodied_pet.validate import validate; "
+            "r = validate(bodies=['mujoco', 'grid'], seeds=[0], ticks=5, workers=2); "
+            "print(len(r.episodes), 'mujoco' in sys.modules, 'dm_control' in sys.modules)")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=False, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.split() == ["2", "False", "False"], res.stdout
