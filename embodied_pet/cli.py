@@ -111,6 +111,8 @@ def _add_run_options(p: argparse.ArgumentParser) -> None:
     r.add_argument("--no-rerun", action="store_true", help="do not write recording.rrd")
     r.add_argument("--rerun-images", action="store_true",
                    help="also log the camera image to the recording")
+    r.add_argument("--no-figures", action="store_true",
+                   help="do not draw fig4_needs.png and fig5_occurrences.png")
     p.add_argument("--trace", choices=config_mod.TRACE_MODES,
                    help="what trace.jsonl records: full (default), summary (no anticipation "
                         "and step_entered events) or off")
@@ -159,7 +161,7 @@ def _add_compare_options(p: argparse.ArgumentParser) -> None:
     _add_room(p, many=True)
     _add_video(p)
     p.set_defaults(body=None, play_off=None, trace=None, no_video=False, no_rerun=True,
-                   rerun_images=False, fault=None)
+                   rerun_images=False, no_figures=False, fault=None)
 
 
 def _add_validate_options(p: argparse.ArgumentParser) -> None:
@@ -202,6 +204,7 @@ def options(args: argparse.Namespace) -> config_mod.Options:
         ticks=args.ticks, seed=args.seed, room=args.room, layout=args.layout,
         play_off=args.play_off, trace=args.trace, faults=tuple(args.fault or ()),
         no_video=args.no_video, no_rerun=args.no_rerun, rerun_images=args.rerun_images,
+        no_figures=args.no_figures,
         gl=args.gl, camera=args.camera, fps=args.fps, video_every=args.video_every,
         speed=args.speed, quality=args.quality, size=args.size, video_ticks=args.video_ticks)
 
@@ -334,7 +337,7 @@ def _run(args: argparse.Namespace) -> int:
     _select_gl(cfg, [kind])
     out = args.out or Path("runs") / (
         f"{kind.name}-seed{cfg['seed']}-{time.strftime('%Y%m%d-%H%M%S')}")
-    figures = FigureProcess()  # matplotlib imports there while the episode runs here
+    figures = FigureProcess(cfg["record"]["figures"])  # matplotlib imports there meanwhile
     bar = _Progress(args.quiet, "tick", f"{kind.name} pet", cfg["ticks"])
     try:
         ep = runner.run(cfg, out, recorders=runner.recorders_for(cfg), progress=bar.at,

@@ -33,6 +33,17 @@ def test_a_grid_run_writes_every_artifact(tmp_path):
     assert {"threshold", "process_on", "step_entered", "step_done", "anticipation"} <= kinds
 
 
+def test_no_figures_leaves_out_the_two_figures_and_says_so_in_config_json(tmp_path):
+    out = tmp_path / "run"
+    res = cli("run", "--body", "grid", "--ticks", "40", "--out", str(out), "--quiet",
+              "--no-video", "--no-rerun", "--no-figures")
+    assert res.returncode == 0, res.stderr
+    assert {p.name for p in out.iterdir()} == {"episode.csv", "trace.jsonl", "config.json",
+                                               ".embodied-pet-run"}
+    assert json.loads((out / "config.json").read_text())["config"]["record"]["figures"] is False
+    assert len((out / "episode.csv").read_text().splitlines()) == 41
+
+
 @pytest.mark.parametrize("args,field", [
     (["--ticks", "-1"], "ticks"),
     (["--body", "hovercraft"], "body"),
@@ -101,7 +112,7 @@ def test_a_folder_that_holds_no_run_is_never_replaced(tmp_path):
 def test_a_runs_config_json_reruns_the_same_episode(tmp_path):
     first = tmp_path / "a"
     assert cli("run", "--body", "grid", "--ticks", "50", "--seed", "3", "--out", str(first),
-               "--quiet", "--no-video", "--no-rerun").returncode == 0
+               "--quiet", "--no-video", "--no-rerun", "--no-figures").returncode == 0
     second = tmp_path / "b"
     res = cli("run", "--config", str(first / "config.json"), "--out", str(second), "--quiet")
     assert res.returncode == 0, res.stderr
@@ -124,7 +135,7 @@ def test_a_bad_config_file_exits_2_naming_the_field(tmp_path, body, content, fie
     path.write_text(content)
     out = tmp_path / "run"
     res = cli("run", "--body", body, "--config", str(path), "--ticks", "3", "--out", str(out),
-              "--no-video", "--no-rerun", "--quiet")
+              "--no-video", "--no-rerun", "--no-figures", "--quiet")
     assert res.returncode == 2 and field in res.stderr and "Traceback" not in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1
     assert not out.exists()
@@ -145,7 +156,7 @@ def test_a_second_run_into_the_same_folder_replaces_the_first_whole(tmp_path):
     first = cli("run", "--body", "grid", "--ticks", "30", "--out", str(out), "--quiet", "--no-rerun")
     assert first.returncode == 0 and (out / "video.mp4").exists()
     second = cli("run", "--body", "grid", "--ticks", "20", "--out", str(out), "--quiet",
-                 "--no-video", "--no-rerun")
+                 "--no-video", "--no-rerun", "--no-figures")
     assert second.returncode == 0
     assert not (out / "video.mp4").exists()  # no stale file from the first run
     assert len((out / "episode.csv").read_text().splitlines()) == 21
@@ -156,7 +167,7 @@ def test_a_second_run_into_the_same_folder_replaces_the_first_whole(tmp_path):
 def test_room_names_the_grid_layout_for_a_grid_run(tmp_path, room, layout):
     out = tmp_path / "run"
     res = cli("run", "--body", "grid", "--room", room, "--ticks", "5", "--no-video", "--no-rerun",
-              "--quiet", "--out", str(out))
+              "--no-figures", "--quiet", "--out", str(out))
     assert res.returncode == 0, res.stderr
     assert json.loads((out / "config.json").read_text())["config"]["grid"]["layout"] == layout
 
@@ -188,7 +199,7 @@ def test_a_library_files_run_reruns_from_another_folder_and_refuses_a_changed_fi
     first = tmp_path / "a"
     first.mkdir()
     res = cli("run", "--body", "grid", "--ticks", "120", "--library", "../libs/mine.py",
-              "--no-video", "--no-rerun", "--quiet", "--out", "run", cwd=first)
+              "--no-video", "--no-rerun", "--no-figures", "--quiet", "--out", "run", cwd=first)
     assert res.returncode == 0, res.stderr
     saved = json.loads((first / "run" / "config.json").read_text())
     assert saved["config"]["library"] == f"{lib}:LIBRARY"
@@ -196,18 +207,20 @@ def test_a_library_files_run_reruns_from_another_folder_and_refuses_a_changed_fi
     assert set(saved["versions"]) >= {"embodied_pet", "python", "mujoco", "dm-control", "numpy",
                                       "rerun-sdk", "gymnasium"}
     again = cli("run", "--config", str(first / "run" / "config.json"), "--out",
-                str(tmp_path / "b"), "--no-video", "--no-rerun", "--quiet", cwd=tmp_path / "libs")
+                str(tmp_path / "b"), "--no-video", "--no-rerun",
+                "--no-figures", "--quiet", cwd=tmp_path / "libs")
     assert again.returncode == 0, again.stderr
     assert (tmp_path / "b" / "episode.csv").read_bytes() == \
         (first / "run" / "episode.csv").read_bytes()
     lib.write_text(lib.read_text() + "\n# changed\n")
     changed = cli("run", "--config", str(first / "run" / "config.json"), "--out",
-                  str(tmp_path / "c"), "--no-video", "--no-rerun", "--quiet")
+                  str(tmp_path / "c"), "--no-video", "--no-rerun", "--no-figures", "--quiet")
     assert changed.returncode == 2 and "has changed" in changed.stderr and str(lib) in \
         changed.stderr and len(changed.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "c").exists()
     chosen = cli("run", "--config", str(first / "run" / "config.json"), "--library", str(lib),
-                 "--out", str(tmp_path / "d"), "--no-video", "--no-rerun", "--quiet")
+                 "--out", str(tmp_path / "d"), "--no-video", "--no-rerun",
+                 "--no-figures", "--quiet")
     assert chosen.returncode == 0, chosen.stderr  # --library: the file as it is now
 
 

@@ -29,7 +29,7 @@ def debris(parent: Path) -> list[str]:
     return sorted(p.name for p in parent.iterdir() if p.name.startswith("."))
 
 
-GRID = ("run", "--body", "grid", "--quiet", "--no-video", "--no-rerun")
+GRID = ("run", "--body", "grid", "--quiet", "--no-video", "--no-rerun", "--no-figures")
 
 
 # -- exit 2: bad input, the environment, the run folder ----------------------------------------
@@ -172,7 +172,8 @@ def _models(tmp_path: Path, edit) -> Path:
 def test_models_that_cannot_be_used_exit_2_naming_the_folder(tmp_path, case, edit, says):
     folder = tmp_path / "nowhere" if edit is None else _models(tmp_path, edit)
     out = tmp_path / "run"
-    res = cli("run", "--ticks", "5", "--no-video", "--no-rerun", "--quiet", "--out", str(out),
+    res = cli("run", "--ticks", "5", "--no-video", "--no-rerun",
+              "--no-figures", "--quiet", "--out", str(out),
               env={"EMBODIED_PET_MODELS": str(folder)})
     assert res.returncode == EXIT_BAD_INPUT
     line = one_line(res)
@@ -350,7 +351,7 @@ print(codes)
 
 # -- watchdogs and faults (the MuJoCo pet) ------------------------------------------------------
 
-MUJOCO = ("run", "--quiet", "--no-video", "--no-rerun")
+MUJOCO = ("run", "--quiet", "--no-video", "--no-rerun", "--no-figures")
 
 
 def test_a_tipped_pet_stops_the_run_with_exit_3_naming_the_tick_and_a_watchdog_event(tmp_path):

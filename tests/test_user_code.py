@@ -16,7 +16,7 @@ from embodied_pet.errors import EXIT_BAD_INPUT, EXIT_USER_CODE
 from helpers import cli, one_line
 
 LIBS = Path(__file__).parent / "validate" / "libs"
-GRID = ("run", "--body", "grid", "--quiet", "--no-video", "--no-rerun")
+GRID = ("run", "--body", "grid", "--quiet", "--no-video", "--no-rerun", "--no-figures")
 BRITTLE = LIBS / "raises_later.py"
 
 
@@ -102,7 +102,7 @@ def test_a_config_value_the_body_cannot_honour_exits_2(tmp_path, fields, says):
     path = tmp_path / "c.json"
     path.write_text(json.dumps(fields))
     res = cli("run", "--config", str(path), "--ticks", "2", "--no-video", "--no-rerun",
-              "--quiet", "--out", str(tmp_path / "run"))
+              "--no-figures", "--quiet", "--out", str(tmp_path / "run"))
     assert res.returncode == EXIT_BAD_INPUT and says in one_line(res)
     assert not (tmp_path / "run").exists()
 
@@ -119,7 +119,7 @@ def test_a_tick_length_that_is_whole_control_periods_runs_as_recorded(tmp_path):
     path.write_text(json.dumps({"mujoco": {"tick_seconds": 0.26}}))
     out = tmp_path / "run"
     res = cli("run", "--config", str(path), "--ticks", "3", "--no-video", "--no-rerun",
-              "--quiet", "--out", str(out))
+              "--no-figures", "--quiet", "--out", str(out))
     assert res.returncode == 0, res.stderr
     rows = (out / "episode.csv").read_text().splitlines()
     header = rows[0].split(",")
@@ -132,7 +132,8 @@ def test_cli_faults_are_added_to_the_configs(tmp_path):
     path.write_text(json.dumps({"mujoco": {"faults": [["push", 3]]}}))
     out = tmp_path / "run"
     res = cli("run", "--config", str(path), "--fault", "dock_off@2", "--fault", "push@3",
-              "--ticks", "5", "--no-video", "--no-rerun", "--quiet", "--out", str(out))
+              "--ticks", "5", "--no-video", "--no-rerun",
+              "--no-figures", "--quiet", "--out", str(out))
     assert res.returncode == 0, res.stderr
     faults = [(e["tick"], e["fault"]) for e in map(json.loads, (out / "trace.jsonl").open())
               if e["kind"] == "fault"]

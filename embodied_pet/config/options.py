@@ -25,7 +25,7 @@ class Options:
         ticks, seed: the episode's length and seed.
         room: the body's room (a pair: each body's that has it); ``layout``: the grid's room.
         play_off, trace, faults: ``--play-off``, ``--trace``, ``--fault NAME@TICK`` texts.
-        no_video, no_rerun, rerun_images: the recording switches.
+        no_video, no_rerun, rerun_images, no_figures: the recording switches.
         gl, camera, fps, video_every, speed, quality: the video's options.
         size, video_ticks: ``640x480`` and ``40:60`` texts.
     """
@@ -44,6 +44,7 @@ class Options:
     no_video: bool = False
     no_rerun: bool = False
     rerun_images: bool = False
+    no_figures: bool = False
     gl: str | None = None
     camera: str | None = None
     fps: float | None = None
@@ -98,6 +99,8 @@ def _apply(cfg: dict[str, Any], opts: Options, kinds: list[BodyKind]) -> None:
         rec["rerun"] = False
     if opts.rerun_images:
         rec["rerun_images"] = True
+    if opts.no_figures:
+        rec["figures"] = False
     if opts.video_every is not None:
         rec["speed"] = None  # a time-lapse of ticks instead of a playback speed
     for key in ("gl", "camera", "fps", "video_every", "quality", "speed"):

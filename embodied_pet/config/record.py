@@ -38,6 +38,8 @@ class RecordSettings:
         rerun: write ``recording.rrd``.
         rerun_images: log the video's frames to the recording too.
         gl: the off-screen GL backend (``egl``, ``osmesa``), or None for the first that works.
+        figures: draw ``fig4_needs.png`` and ``fig5_occurrences.png`` (the episode's data is
+            written either way; without them a short headless run skips matplotlib).
     """
 
     video: bool = True
@@ -51,9 +53,10 @@ class RecordSettings:
     rerun: bool = True
     rerun_images: bool = False
     gl: str | None = None
+    figures: bool = True
 
     def __post_init__(self) -> None:
-        for key in ("video", "rerun", "rerun_images"):
+        for key in ("video", "rerun", "rerun_images", "figures"):
             flag(getattr(self, key), f"record.{key}")
         if self.camera is not None and not isinstance(self.camera, str):
             raise ConfigError(f"record.camera must be a camera's name or null, got {self.camera!r}")

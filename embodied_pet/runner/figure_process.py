@@ -91,12 +91,16 @@ END_SECONDS = 2.0
 
 class FigureProcess:
     """Draws figures in a child forked now, importing matplotlib at once (a context manager:
-    leaving it ends the child). :meth:`draw` sends a job and waits for its outcome."""
+    leaving it ends the child). :meth:`draw` sends a job and waits for its outcome.
 
-    def __init__(self) -> None:
+    Args:
+        start: fork the child (False: a run that draws no figures; ``draw`` then draws here).
+    """
+
+    def __init__(self, start: bool = True) -> None:
         self._proc: Any = None
         self._conn: Any = None
-        if "fork" not in multiprocessing.get_all_start_methods() or threading.active_count() > 1:
+        if not start or "fork" not in multiprocessing.get_all_start_methods() or threading.active_count() > 1:
             return
         ctx = multiprocessing.get_context("fork")
         ours, theirs = ctx.Pipe()

@@ -102,14 +102,20 @@ class ArtifactFolder(Folder, Protocol):
 
 def write_artifacts(ep: Episode, folder: ArtifactFolder,
                     figures: Callable[[FigureJob], None] = draw) -> None:
-    """config.json, the figures (from the streamed episode.csv) and what the body adds
-    (model.xml); episode.csv and trace.jsonl are already written.
+    """config.json, the figures (from the streamed episode.csv; unless ``record.figures`` is
+    off) and what the body adds (model.xml); episode.csv and trace.jsonl are already written.
 
     Args:
         figures: draws Fig. 4 and Fig. 5 (here, by default; ``embodied-pet run`` passes a
             :class:`FigureProcess`'s ``draw``, which draws them in a process started earlier).
     """
     folder.write_json("config.json", resolved_config(ep))
+    if ep.config["record"]["figures"]:
+        _figures(ep, folder, figures)
+    ep.body.write_artifacts(folder)
+
+
+def _figures(ep: Episode, folder: ArtifactFolder, figures: Callable[[FigureJob], None]) -> None:
     geo = ep.body.figure_geometry()
     figures(FigureJob(
         episode=folder.file("episode.csv"),
@@ -118,4 +124,3 @@ def write_artifacts(ep: Episode, folder: ArtifactFolder,
         food=geo["food"], extent=geo["extent"], walls=geo["walls"],
         fig4=folder.file("fig4_needs.png"), fig5=folder.file("fig5_occurrences.png"),
         body=ep.body_name, seed=ep.config["seed"]))
-    ep.body.write_artifacts(folder)

@@ -90,14 +90,14 @@ def test_a_plug_in_runs_the_same_episode_as_the_body_it_wraps():
 @pytest.mark.slow
 def test_a_run_of_a_plug_in_from_another_folder_writes_its_folder_named_after_it(tmp_path):
     res = cli("run", "--body", str(PLUGIN), "--ticks", "30", "--no-video", "--no-rerun",
-              "--quiet", cwd=tmp_path)
+              "--no-figures", "--quiet", cwd=tmp_path)
     assert res.returncode == 0, res.stderr
     (folder,) = (tmp_path / "runs").iterdir()
     assert folder.name.startswith("renamed-seed0-")
     saved = json.loads((folder / "config.json").read_text())
     assert saved["config"]["body"] == f"{PLUGIN}:BODY"
     again = cli("run", "--config", str(folder / "config.json"), "--out", str(tmp_path / "again"),
-                "--no-video", "--no-rerun", "--quiet", cwd=PLUGIN.parent)
+                "--no-video", "--no-rerun", "--no-figures", "--quiet", cwd=PLUGIN.parent)
     assert again.returncode == 0, again.stderr
     assert (tmp_path / "again" / "episode.csv").read_text() == (folder / "episode.csv").read_text()
 
@@ -145,7 +145,8 @@ def test_a_plug_in_body_may_not_be_named_after_a_run_field_nor_lack_its_room_fie
                         f"BODY = BodyKind(name={name!r}, make=grid.KIND.make, "
                         "settings=grid.KIND.settings, rooms=grid.KIND.rooms, "
                         f"default_room='open'{extra})\n")
-        res = cli("run", "--body", str(path), "--ticks", "5", "--no-video", "--no-rerun")
+        res = cli("run", "--body", str(path), "--ticks", "5", "--no-video", "--no-rerun",
+                  "--no-figures")
         assert res.returncode == 2 and says in res.stderr, res.stderr
         assert len(res.stderr.strip().splitlines()) == 1
 
@@ -153,10 +154,10 @@ def test_a_plug_in_body_may_not_be_named_after_a_run_field_nor_lack_its_room_fie
 def test_a_plug_ins_run_configuration_runs_another_body(tmp_path):
     run = tmp_path / "plug"
     res = cli("run", "--body", str(PLUGIN), "--ticks", "20", "--no-video", "--no-rerun",
-              "--quiet", "--out", str(run))
+              "--no-figures", "--quiet", "--out", str(run))
     assert res.returncode == 0, res.stderr
     other = cli("run", "--config", str(run / "config.json"), "--body", "grid", "--out",
-                str(tmp_path / "grid"), "--no-video", "--no-rerun", "--quiet")
+                str(tmp_path / "grid"), "--no-video", "--no-rerun", "--no-figures", "--quiet")
     assert other.returncode == 0, other.stderr
     assert (tmp_path / "grid" / "episode.csv").read_bytes() == (run / "episode.csv").read_bytes()
 

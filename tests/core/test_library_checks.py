@@ -218,7 +218,7 @@ def test_the_command_line_reports_a_refused_library_in_one_line_with_exit_2(tmp_
     path = write_library(tmp_path, "bad", p2)
     for args in (("explain", "--library", str(path)),
                  ("run", "--body", "grid", "--ticks", "10", "--no-video", "--no-rerun",
-                  "--library", str(path), "--out", str(tmp_path / "run")),
+                  "--no-figures", "--library", str(path), "--out", str(tmp_path / "run")),
                  ("validate", "--library", str(path), "--bodies", "grid", "--seeds", "0",
                   "--ticks", "10", "--out", str(tmp_path / "val"))):
         res = cli(*args)

@@ -30,7 +30,8 @@ def run_folders(tmp_path_factory: pytest.TempPathFactory):
             out = tmp_path_factory.mktemp(f"run-{body}") / "run"
             done = subprocess.run(
                 [sys.executable, "-m", "embodied_pet", "run", "--body", body, "--seed",
-                 str(SEED), "--ticks", str(TICKS), "--no-video", "--no-rerun", "--quiet",
+                 str(SEED), "--ticks", str(TICKS), "--no-video", "--no-rerun",
+                 "--no-figures", "--quiet",
                  "--out", str(out)], capture_output=True, text=True, timeout=300, check=False)
             assert done.returncode == 0, done.stderr
             made[body] = out

@@ -42,7 +42,8 @@ def test_a_seeded_run_eats_plays_and_is_the_same_from_any_folder(tmp_path: Path)
     elsewhere.mkdir()
     relative = os.path.relpath(DISC, elsewhere)  # another working directory, a relative path
     there = cli("run", "--body", f"{relative}:BODY", "--ticks", "400", "--seed", "0",
-                "--no-video", "--no-rerun", "--out", str(tmp_path / "b"), cwd=elsewhere)
+                "--no-video", "--no-rerun",
+                "--no-figures", "--out", str(tmp_path / "b"), cwd=elsewhere)
     assert there.returncode == 0, there.stderr
     other = cli("run", "--body", SPEC, "--ticks", "50", "--seed", "1", "--no-video",
                 "--no-rerun", "--out", str(tmp_path / "c"))

@@ -52,7 +52,7 @@ def test_a_validate_row_agrees_with_a_run_of_the_same_episode(sweep, tmp_path, b
     report, _ = sweep
     run = tmp_path / "run"
     res = cli("run", "--body", body, "--seed", "1", "--ticks", "300", "--out", str(run),
-              "--no-video", "--no-rerun", "--quiet")
+              "--no-video", "--no-rerun", "--no-figures", "--quiet")
     assert res.returncode == 0, res.stderr
     again = metrics.from_run_folder(run, metrics.processes_of(pet.LIBRARY))
     index = next(i for i, j in enumerate(report.jobs) if j.body == body and j.seed == 1)
@@ -268,7 +268,7 @@ def test_the_example_library_runs_and_explains(tmp_path, body):
         extra = ["--config", str(tmp_path / "dog.json")]
     ticks = "500" if body == "dog" else "400"
     res = cli("run", "--library", str(EXAMPLE), "--body", body, "--ticks", ticks, "--out",
-              str(out), "--no-video", "--no-rerun", "--quiet", *extra)
+              str(out), "--no-video", "--no-rerun", "--no-figures", "--quiet", *extra)
     assert res.returncode == 0, res.stderr
     header = (out / "episode.csv").read_text().splitlines()[0].split(",")
     assert header[2:8] == ["hunger", "play", "curiosity", "hunger_active", "play_active",
