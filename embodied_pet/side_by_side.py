@@ -17,9 +17,10 @@ from __future__ import annotations
 import contextlib
 import multiprocessing
 import signal
+import sys
 import threading
 import traceback
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 from embodied_pet.interrupts import STOP_SIGNALS
@@ -73,24 +74,48 @@ def side_by_side(pieces: Sequence[Callable[[], Any]]) -> list[Any]:
 def _fork(ctx: Any, piece: Callable[[], Any]) -> tuple[Any, Any] | None:
     """A started helper running ``piece`` and the end of the pipe its answer comes on."""
     ours, theirs = ctx.Pipe(duplex=False)
-    blocked = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)  # none before _helper's
+    proc = forked(_helper, (piece, theirs))
+    theirs.close()
+    if proc is None:
+        ours.close()
+        return None
+    return proc, ours
+
+
+def forked(target: Callable[..., None], args: tuple[Any, ...], name: str | None = None,
+           daemon: bool = True) -> Any | None:
+    """A started process forked from this one, running ``target(*args)``; None when no
+    process can be had (a limit on processes). Standard output and error are flushed first
+    (the child would write a copy of what they buffer), and stop signals are blocked across
+    the fork: the child takes them over with :func:`own_signals` before any can reach it."""
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(OSError, ValueError):
+            stream.flush()
+    ctx = multiprocessing.get_context("fork")
+    blocked = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
     try:
-        proc = ctx.Process(target=_helper, args=(piece, theirs), daemon=True)
+        proc = ctx.Process(target=target, args=args, name=name, daemon=daemon)
         proc.start()
     except OSError:
-        ours.close()
         return None
     finally:
         signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
-        theirs.close()
-    return proc, ours
+    return proc
+
+
+def own_signals(handlers: Mapping[int, Callable[[int, Any], None]] | None = None) -> None:
+    """In a process :func:`forked` started: the stop signals ignored (their parent handles
+    them and ends this process), but those ``handlers`` names; then unblocked."""
+    for s in STOP_SIGNALS:
+        signal.signal(s, signal.SIG_IGN)
+    for signum, handler in (handlers or {}).items():
+        signal.signal(signum, handler)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
 
 
 def _helper(piece: Callable[[], Any], conn: Any) -> None:
     """A helper: stop signals are its parent's to handle (it kills the helper); run, answer."""
-    for s in STOP_SIGNALS:
-        signal.signal(s, signal.SIG_IGN)
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
+    own_signals()
     with contextlib.suppress(OSError):
         conn.send(outcome(piece))
 

@@ -49,7 +49,7 @@ BLOCK = re.compile(r"(<!-- figure:(\w+) -->\n).*?(<!-- /figure -->)", re.DOTALL)
 VALUE = re.compile(r"(<!-- value:(\w+) -->).*?(<!-- /value -->)")
 # the benchmark scripts, in the README table's order; each records under its file's stem
 BENCHMARKS = ("bench_grid", "bench_mujoco", "bench_dog", "bench_render", "bench_rerun",
-              "bench_memory", "bench_validate", "bench_envs", "calibrate_battery")
+              "bench_memory", "bench_startup", "bench_validate", "bench_envs", "calibrate_battery")
 
 POLICY_SWEEP: dict[str, Any] = {"seeds": [0, 1, 2], "ticks": 2000}
 PAPER_SWEEP: dict[str, Any] = {"rooms": ["default", "small", "three_docks", "blocked"],

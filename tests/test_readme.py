@@ -17,7 +17,10 @@ FIGURES = ROOT / "docs" / "figures.json"
 
 
 def _script(name):
-    """scripts/NAME.py, imported (readme_figures puts scripts/ on the path for the rest)."""
+    """scripts/NAME.py, imported with scripts/ on the path, as running it puts it (a script
+    imports its neighbours: ``recorded``, ``bench_mujoco``), whichever test comes first."""
+    if str(ROOT / "scripts") not in sys.path:
+        sys.path.insert(0, str(ROOT / "scripts"))
     spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)

@@ -10,8 +10,9 @@ whole or the run fails as it would have with the figures drawn in-process (a ful
 
 The child ignores the terminal's stop signals (the parent handles them). When the run ends early
 the parent sends it SIGTERM: it kills the helpers it forked, waits for them (no orphan, no
-zombie) and exits. It ends by itself when the parent does (its end of the pipe closes). Where ``fork`` is not available, or another thread already
-runs (a fork copies only the calling thread), the figures are drawn in-process.
+zombie) and exits. It ends by itself when the parent does (its end of the pipe closes). Where
+``fork`` is not available, or another thread already runs (a fork copies only the calling
+thread), the figures are drawn in-process.
 """
 
 from __future__ import annotations
@@ -20,15 +21,12 @@ import contextlib
 import functools
 import multiprocessing
 import signal
-import sys
-import threading
 from collections.abc import Sequence
 from pathlib import Path
 from types import TracebackType
 from typing import Any, NamedTuple, Self
 
-from embodied_pet.interrupts import STOP_SIGNALS
-from embodied_pet.side_by_side import outcome, result, side_by_side
+from embodied_pet.side_by_side import can_fork, forked, outcome, own_signals, result, side_by_side
 
 
 class FigureJob(NamedTuple):
@@ -100,23 +98,14 @@ class FigureProcess:
     def __init__(self, start: bool = True) -> None:
         self._proc: Any = None
         self._conn: Any = None
-        if not start or "fork" not in multiprocessing.get_all_start_methods() or threading.active_count() > 1:
+        if not (start and can_fork()):
             return
-        ctx = multiprocessing.get_context("fork")
-        ours, theirs = ctx.Pipe()
-        for stream in (sys.stdout, sys.stderr):  # the child would write a copy of what is buffered
-            with contextlib.suppress(OSError, ValueError):
-                stream.flush()
-        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)  # none before _serve's
-        try:
-            proc = ctx.Process(target=_serve, args=(theirs, ours), name="embodied-pet-figures")
-            proc.start()
-        except OSError:  # no process to be had (a limit on processes): draw in-process
+        ours, theirs = multiprocessing.get_context("fork").Pipe()
+        proc = forked(_serve, (theirs, ours), name="embodied-pet-figures", daemon=False)
+        theirs.close()
+        if proc is None:  # no process to be had: draw in-process
             ours.close()
             return
-        finally:
-            signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
-            theirs.close()
         self._proc, self._conn = proc, ours
 
     def draw(self, job: FigureJob) -> None:
@@ -164,10 +153,7 @@ class FigureProcess:
 def _serve(conn: Any, parents: Any) -> None:
     """The child: stop signals ignored but the parent's SIGTERM, matplotlib imported, one job
     drawn (its figures side by side) and answered."""
-    for s in STOP_SIGNALS:
-        signal.signal(s, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, _terminated)
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
+    own_signals({signal.SIGTERM: _terminated})
     parents.close()  # the parent's end: when the parent ends, recv sees the end of the pipe
     with contextlib.suppress(Exception):  # a failing import is reported by draw's own
         import embodied_pet.runner.figures  # noqa: F401
