@@ -246,6 +246,7 @@ class _Progress:
         if self._bar is None:
             from tqdm import tqdm
 
+            tqdm.monitor_interval = 0  # no monitor thread: a fork (the figures) stays safe
             self._bar = tqdm(total=total or self.total, unit=self.unit, desc=self.desc,
                              leave=False, mininterval=0.2)
         if total is not None:
@@ -337,15 +338,14 @@ def _run(args: argparse.Namespace) -> int:
     _select_gl(cfg, [kind])
     out = args.out or Path("runs") / (
         f"{kind.name}-seed{cfg['seed']}-{time.strftime('%Y%m%d-%H%M%S')}")
-    figures = FigureProcess(cfg["record"]["figures"])  # matplotlib imports there meanwhile
-    bar = _Progress(args.quiet, "tick", f"{kind.name} pet", cfg["ticks"])
-    try:
-        ep = runner.run(cfg, out, recorders=runner.recorders_for(cfg), progress=bar.at,
-                        keep_failed=args.keep_failed, unique=args.out is None,
-                        figures=figures.draw)
-    finally:
-        bar.close()
-        figures.close()
+    with FigureProcess(cfg["record"]["figures"]) as figures:  # matplotlib imports there
+        bar = _Progress(args.quiet, "tick", f"{kind.name} pet", cfg["ticks"])
+        try:
+            ep = runner.run(cfg, out, recorders=runner.recorders_for(cfg), progress=bar.at,
+                            keep_failed=args.keep_failed, unique=args.out is None,
+                            figures=figures.draw)
+        finally:
+            bar.close()
     assert ep.folder is not None
     out = ep.folder
     try:

@@ -30,13 +30,17 @@ def slow():
     time.sleep(30)
 
 out = {"me": os.getpid(), "pids": side_by_side([pid(0), pid(1), pid(2)])}
-for name, pieces in (("full", [pid(0), full, bug]), ("bug", [pid(0), pid(1), bug])):
+for name, pieces in (("full", [pid(0), full, bug]), ("bug", [pid(0), pid(1), bug]),
+                     ("first", [bug, pid(1)])):
     try:
         side_by_side(pieces)
     except OSError as exc:
         out[name] = ["OSError", exc.errno, exc.filename]
     except PieceFailed as exc:
-        out[name] = ["PieceFailed", str(exc)]
+        out[name] = ["PieceFailed", str(exc), exc.remote_traceback]
+    except KeyError as exc:
+        out[name] = ["KeyError", str(exc)]
+out["children_after_failures"] = len(multiprocessing.active_children())
 interrupts.install()
 threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT)).start()
 time.sleep(0.1)  # the timer thread waits: forking now would be unsafe, so all would run here
@@ -46,7 +50,10 @@ try:
 except Interrupted:
     pass
 start = time.monotonic()
-signal.signal(signal.SIGALRM, lambda *a: os.kill(os.getpid(), signal.SIGINT))
+def ctrl_c(*_):
+    out["helpers_when_stopped"] = len(multiprocessing.active_children())
+    os.kill(os.getpid(), signal.SIGINT)
+signal.signal(signal.SIGALRM, ctrl_c)
 signal.setitimer(signal.ITIMER_REAL, 0.5)
 try:
     side_by_side([slow, slow])
@@ -66,10 +73,14 @@ def test_pieces_run_in_helpers_in_order_and_fail_as_they_would_here():
     (n0, p0), (n1, p1), (n2, p2) = out["pids"]
     assert (n0, n1, n2) == (0, 1, 2) and p0 == me and len({me, p1, p2}) == 3, out
     assert out["full"] == ["OSError", 28, "fig.png"]  # the first failure, in the pieces' order
-    kind, message = out["bug"]
-    assert kind == "PieceFailed" and "KeyError" in message and "thirst" in message, message
+    kind, line, remote = out["bug"]  # the exception's own line; the helper's traceback apart
+    assert kind == "PieceFailed" and line == "KeyError: 'no such column: thirst'", line
+    assert "Traceback" in remote and "in bug" in remote, remote
+    assert out["first"] == ["KeyError", "'no such column: thirst'"]  # this one's: as it is
+    assert out["children_after_failures"] == 0
     assert [p for _, p in out["threads_ran_here"]] == [me, me]
-    assert out["stopped_after_s"] < 5.0  # Ctrl-C: the sleeping helpers killed, not waited out
+    assert out["helpers_when_stopped"] == 1  # the second piece sleeps in its helper
+    assert out["stopped_after_s"] < 5.0  # Ctrl-C: the sleeping helper killed, not waited out
     assert out["children"] == 0
 
 

@@ -22,9 +22,11 @@ import functools
 import multiprocessing
 import signal
 from collections.abc import Sequence
+from multiprocessing.connection import Connection
+from multiprocessing.process import BaseProcess
 from pathlib import Path
 from types import TracebackType
-from typing import Any, NamedTuple, Self
+from typing import NamedTuple, Self
 
 from embodied_pet.side_by_side import can_fork, forked, outcome, own_signals, result, side_by_side
 
@@ -96,35 +98,42 @@ class FigureProcess:
     """
 
     def __init__(self, start: bool = True) -> None:
-        self._proc: Any = None
-        self._conn: Any = None
+        self._proc: BaseProcess | None = None
+        self._conn: Connection | None = None
         if not (start and can_fork()):
             return
         ours, theirs = multiprocessing.get_context("fork").Pipe()
-        proc = forked(_serve, (theirs, ours), name="embodied-pet-figures", daemon=False)
-        theirs.close()
-        if proc is None:  # no process to be had: draw in-process
-            ours.close()
-            return
-        self._proc, self._conn = proc, ours
+        self._conn = ours
+        try:
+            forked(_serve, (theirs, ours), name="embodied-pet-figures", daemon=False,
+                   started=self._started)
+        except BaseException:  # a stop signal as the fork ends: the child ends too
+            self.close()
+            raise
+        finally:
+            theirs.close()
+        if self._proc is None:  # no process to be had: draw in-process
+            self.close()
+
+    def _started(self, proc: BaseProcess) -> None:
+        self._proc = proc
 
     def draw(self, job: FigureJob) -> None:
-        """Draw ``job``'s figures in the child (in-process without one); raise what drawing
-        raised: an ``OSError`` as itself, anything else as a
+        """Draw ``job``'s figures in the child (here without one, or if it died: killed for
+        memory, say); raise what drawing raised: an ``OSError`` as itself, anything else as a
         :class:`~embodied_pet.side_by_side.PieceFailed` with the child's traceback."""
-        if self._conn is None:
+        if self._conn is None or self._proc is None:
             draw(job)
             return
         try:
             self._conn.send(job)
             answer = self._conn.recv()
-        except (EOFError, OSError) as exc:
-            self._proc.join(1.0)
-            code = self._proc.exitcode
-            raise RuntimeError(f"the figure process ended before it answered (exit code "
-                               f"{code}); the figures were not drawn") from exc
-        finally:
+        except (EOFError, OSError):  # the child is gone: its figures are drawn here
             self.close()
+            draw(job)
+            return
+        self._proc.join(END_SECONDS)  # it is ending: not a SIGTERM in its exit
+        self.close()
         result(answer)
 
     def close(self) -> None:
@@ -150,7 +159,7 @@ class FigureProcess:
         self.close()
 
 
-def _serve(conn: Any, parents: Any) -> None:
+def _serve(conn: Connection, parents: Connection) -> None:
     """The child: stop signals ignored but the parent's SIGTERM, matplotlib imported, one job
     drawn (its figures side by side) and answered."""
     own_signals({signal.SIGTERM: _terminated})

@@ -131,8 +131,11 @@ def _probe(jobs: list[Job], workers: Workers | None) -> dict[str, dict[str, Any]
     episode runs); return, per body, the metrics of its first tick (which names the metrics
     criteria may use). The started ``workers`` probe (see :class:`Workers`); without them
     (Ray), this process does."""
-    probes = _probes(jobs)
-    rows = workers.probed() if workers is not None else [probe_job(j) for j in probes]
+    if workers is not None:
+        probes, rows = workers.probes, workers.probed()
+    else:
+        probes = _probes(jobs)
+        rows = [probe_job(j) for j in probes]
     names: dict[str, dict[str, Any]] = {}
     for job, row in zip(probes, rows, strict=True):
         if row is not None and job.body not in names:
@@ -141,7 +144,7 @@ def _probe(jobs: list[Job], workers: Workers | None) -> dict[str, dict[str, Any]
 
 
 def _probes(jobs: list[Job]) -> list[Job]:
-    """The first job of each (body, room)."""
+    """One job of each (body, room): the one with its last seed."""
     return list({(j.body, j.room): j for j in jobs}.values())
 
 

@@ -22,6 +22,7 @@ import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
+from types import TracebackType
 from typing import Any, Self
 
 from embodied_pet.errors import ConfigError
@@ -63,31 +64,46 @@ class Workers:
 
     def __init__(self, size: int, probes: Sequence[Job]) -> None:
         self.size = size
-        self._probes = list(probes)
+        self.probes = list(probes)
         self._pool: ProcessPoolExecutor | None = _new_pool(size)
-        with spawnable_main():  # a spawned worker starts at its first submit
-            self._futures = [self._pool.submit(probe_job, self._probes[i % len(self._probes)])
-                             for i in range(max(size, len(self._probes)))]
+        try:
+            with spawnable_main():  # a spawned worker starts at its first submit
+                self._futures = [self._pool.submit(probe_job, self.probes[i % len(self.probes)])
+                                 for i in range(max(size, len(self.probes)))]
+        except BaseException:  # Ctrl-C while the workers start
+            self.close(at_once=True)
+            raise
 
     def probed(self) -> list[Result | None]:
         """Each probe's first-tick metrics, in ``probes``' order; None where a plug-in's code
-        raised or killed its worker. Raises what a probe raised (bad input, a bug)."""
+        raised or killed its worker. Raises what a probe raised (bad input, a bug).
+
+        A worker that dies breaks the pool and with it every probe not yet done: those are
+        probed again, each alone in a fresh worker, so only a probe that kills its own process
+        stays None (and the sweep starts a fresh pool)."""
         out: list[Result | None] = []
-        for future in self._futures[:len(self._probes)]:
+        lost: list[int] = []
+        for i, future in enumerate(self._futures[:len(self.probes)]):
             try:
                 out.append(future.result())
             except BrokenProcessPool:
                 out.append(None)
-            except KeyboardInterrupt:  # Ctrl-C, a stop signal: the workers are stopped at once
-                self.close(at_once=True)
-                raise
-            except BaseException:  # bad input (exit 2): the probes under way finish first, so
-                self.close()  # the pool ends cleanly (no semaphore left to multiprocessing)
+                lost.append(i)
+            except BaseException as exc:
+                self._failed(exc)
                 raise
         wait(self._futures)
-        if any(isinstance(f.exception(), BrokenProcessPool) for f in self._futures):
-            self.close()  # the sweep starts a fresh pool
+        if lost or any(isinstance(f.exception(), BrokenProcessPool) for f in self._futures):
+            self.close(at_once=True)
+        for i in lost:
+            out[i] = _probe_alone(self.probes[i])
         return out
+
+    def _failed(self, exc: BaseException) -> None:
+        """Ctrl-C or a stop signal: stop the workers at once. Bad input (exit 2) or a bug: the
+        probes under way finish first, so the pool ends cleanly (a terminated one leaves
+        multiprocessing's warnings about its semaphores on stderr)."""
+        self.close(at_once=isinstance(exc, KeyboardInterrupt))
 
     def take(self) -> ProcessPoolExecutor | None:
         """The pool, handed to the sweep once (None if it broke)."""
@@ -107,8 +123,25 @@ class Workers:
     def __enter__(self) -> Self:
         return self
 
-    def __exit__(self, kind: type[BaseException] | None, *exc: object) -> None:
+    def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
         self.close(at_once=kind is not None and issubclass(kind, KeyboardInterrupt))
+
+
+def _probe_alone(job: Job) -> Result | None:
+    """``probe_job(job)`` in a fresh worker of its own; None if it kills that worker."""
+    pool = _new_pool(1)
+    try:
+        with spawnable_main():
+            future = pool.submit(probe_job, job)
+        return future.result()
+    except BrokenProcessPool:
+        return None
+    except KeyboardInterrupt:
+        _stop(pool)
+        raise
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def run_jobs(jobs: Sequence[Job], backend: str = "process", workers: int | None = None,

@@ -32,7 +32,7 @@ def _job(folder: Path, episode: Path, **changes: object) -> FigureJob:
 
 
 _CHILD = r"""
-import json, sys, multiprocessing
+import json, os, signal, sys, multiprocessing
 from pathlib import Path
 sys.path.insert(0, sys.argv[1])
 from test_figure_process import _job
@@ -55,6 +55,15 @@ for case, changes in (("ok", {}), ("missing", {"fig5": tmp / "no" / "such" / "fi
         out[case]["raised"] = ["RuntimeError", str(exc)]
     figures.close()
     out[case]["children"] = len(multiprocessing.active_children())
+folder = tmp / "died"
+folder.mkdir()
+figures = FigureProcess()  # its child killed (for memory, say): the figures are drawn here
+os.kill(figures._proc.pid, signal.SIGKILL)
+figures._proc.join()
+figures.draw(_job(folder, tmp / "episode.csv"))
+figures.close()
+out["died"] = {"drawn": sorted(p.name for p in folder.iterdir()),
+               "children": len(multiprocessing.active_children())}
 figures = FigureProcess()  # sent nothing: closing it ends it
 out["unsent"] = {"forked": figures._proc is not None, "raised": None}
 figures.close()
@@ -66,8 +75,9 @@ print(json.dumps(out))
 def test_the_child_draws_what_this_process_draws_and_its_failures_come_back(tmp_path):
     """In a fresh process (one thread, as the CLI's): the forked child's figures are byte for
     byte the in-process ones; a missing folder comes back as the OSError naming the file; a
-    bug in the drawing as a RuntimeError carrying the child's traceback; no child is left, nor
-    by a figure process sent nothing."""
+    bug in the drawing as a RuntimeError carrying the child's traceback; a child that died
+    leaves the figures to this process; no child is left, nor by a figure process sent
+    nothing."""
     _episode(tmp_path / "episode.csv")
     here = tmp_path / "here"
     here.mkdir()
@@ -76,6 +86,8 @@ def test_the_child_draws_what_this_process_draws_and_its_failures_come_back(tmp_
                          capture_output=True, text=True, check=False, timeout=120)
     assert res.returncode == 0 and res.stderr == "", res.stderr
     out = json.loads(res.stdout)
+    died = out.pop("died")
+    assert died == {"drawn": ["fig4.png", "fig5.png"], "children": 0}, died
     assert all(case["forked"] and case["children"] == 0 for case in out.values()), out
     assert out["ok"]["raised"] is None
     for name in ("fig4.png", "fig5.png"):

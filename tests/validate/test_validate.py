@@ -18,7 +18,7 @@ from embodied_pet.validate import parse_seeds, validate
 from embodied_pet.validate.backends import run_jobs
 from embodied_pet.validate.jobs import make_jobs
 
-from helpers import cli
+from helpers import cli, one_line
 
 LIBS = Path(__file__).parent / "libs"
 EXAMPLE = Path(__file__).parents[2] / "examples" / "explorer.py"
@@ -299,3 +299,18 @@ def test_the_workers_probe_the_bodies_and_this_process_imports_no_engine():
                          check=False, timeout=300)
     assert res.returncode == 0, res.stderr
     assert res.stdout.split() == ["2", "False", "False"], res.stdout
+
+
+def test_a_probe_that_kills_its_worker_leaves_the_other_bodies_probed(tmp_path):
+    """The dying probe breaks the pool, and every probe not yet done with it: those are probed
+    again, each alone, so the grid's criteria are still checked against its metrics (exit 2
+    for a typo) rather than skipped."""
+    crit = tmp_path / "c.toml"
+    crit.write_text('[grid]\n"play.efficiensy" = ">= 0.5"\n')
+    res = cli("validate", "--bodies", f"{LIBS / 'dies_on_odd_seeds.py'},grid", "--seeds", "0-1",
+              "--ticks", "20", "--workers", "2", "--criteria", str(crit), "--out",
+              str(tmp_path / "v"), "--quiet")
+    assert res.returncode == 2, res.stderr
+    assert "criteria name metrics ['play.efficiensy'], which grid episodes do not have" in \
+        one_line(res)
+    assert not (tmp_path / "v").exists()
