@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import itertools
 import math
 import re
@@ -213,44 +214,20 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DE
         chosen = tuple(criteria)
     pool = (Workers(min(workers or default_workers(), len(jobs)), _probes(jobs))
             if backend == "process" else None)  # the workers start while this process goes on
-    if out is not None:  # the report's figures need matplotlib (a 10-tick sweep spent a quarter
-        preload("embodied_pet.validate.plots")  # of its 1.9 s importing it after its episode)
-    if pool is None:
-        return _sweep(library, jobs, chosen, pool, backend, workers, ray_address, base, videos,
-                      out, parity_margin, parity, progress)
-    with pool:
-        return _sweep(library, jobs, chosen, pool, backend, workers, ray_address, base, videos,
-                      out, parity_margin, parity, progress)
+    with pool or contextlib.nullcontext():
+        if out is not None:  # the report's figures need matplotlib (a 10-tick sweep spent a
+            preload("embodied_pet.validate.plots")  # quarter of its 1.9 s importing it after)
+        steps = [s.name for s in config_mod.library(base).steps()]
+        _check_metrics(chosen, steps, _probe(jobs, pool))
+        finished = 0
 
+        def note(_result: dict[str, Any]) -> None:
+            nonlocal finished
+            finished += 1
+            if progress is not None:
+                progress(finished, len(jobs))
 
-def _sweep(library: str, jobs: list[Job], chosen: tuple[Criterion, ...], pool: Workers | None,
-           backend: str, workers: int | None, ray_address: str | None, base: dict[str, Any],
-           videos: str, out: str | Path | None, parity_margin: float, parity: str,
-           progress: Callable[[int, int], None] | None) -> Report:
-    """:func:`validate` once its input is checked and its workers start: probe, check the
-    criteria's metrics, run the episodes, write the report."""
-    steps = [s.name for s in config_mod.library(base).steps()]
-    for body, row in _probe(jobs, pool).items():
-        scoped = [c for c in chosen if c.body in (None, body)]
-        step_names = step_columns((), steps)
-        names = {**row, **step_names}
-        missing = unknown_metrics(scoped, names)
-        if missing:
-            valid = sorted(k for k, v in names.items()  # NaN too: a process that never ran
-                           if isinstance(v, (int, float)) and not isinstance(v, bool))
-            hint = closest(missing[0], valid)
-            raise ConfigError(f"criteria name metrics {missing}, which {body} episodes do not "
-                              f"have" + (f" (did you mean {hint!r}?)" if hint else "")
-                              + f"; metrics: {valid}")
-    finished = 0
-
-    def note(_result: dict[str, Any]) -> None:
-        nonlocal finished
-        finished += 1
-        if progress is not None:
-            progress(finished, len(jobs))
-
-    results = run_jobs(jobs, backend, workers, ray_address, note, pool)
+        results = run_jobs(jobs, backend, workers, ray_address, note, pool)
     report = Report(library, jobs, results, chosen, parity_margin, parity == "fail")
     if out is not None:
         from embodied_pet.runner.folder import RunFolder
@@ -262,6 +239,23 @@ def _sweep(library: str, jobs: list[Job], chosen: tuple[Criterion, ...], pool: W
                 report.videos = render_worst(report, folder)
             report.write(folder)
     return report
+
+
+def _check_metrics(chosen: Sequence[Criterion], steps: list[str],
+                   probed: dict[str, dict[str, Any]]) -> None:
+    """Every criterion names a metric its bodies' episodes have (the probe's first tick names
+    them), else ConfigError with the nearest name and the metrics there are."""
+    for body, row in probed.items():
+        scoped = [c for c in chosen if c.body in (None, body)]
+        names = {**row, **step_columns((), steps)}
+        missing = unknown_metrics(scoped, names)
+        if missing:
+            valid = sorted(k for k, v in names.items()  # NaN too: a process that never ran
+                           if isinstance(v, (int, float)) and not isinstance(v, bool))
+            hint = closest(missing[0], valid)
+            raise ConfigError(f"criteria name metrics {missing}, which {body} episodes do not "
+                              f"have" + (f" (did you mean {hint!r}?)" if hint else "")
+                              + f"; metrics: {valid}")
 
 
 def _is_number(value: Any) -> bool:

@@ -14,13 +14,16 @@ import time
 import traceback
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from embodied_pet import config, metrics, plugins
 from embodied_pet.bodies import registry
 from embodied_pet.bodies.kind import BodyKind
 from embodied_pet.core.library import LibraryError
 from embodied_pet.errors import ConfigError, Interrupted
+
+if TYPE_CHECKING:
+    from embodied_pet.runner import Episode
 
 MAX_EPISODES = 100_000
 """The most episodes (bodies x rooms x seeds) one sweep runs, so the most seeds it takes."""
@@ -102,10 +105,7 @@ def run_job(job: Job) -> dict[str, Any]:
         ep = runner.simulate(job.config)
         rows = metrics.read_rows(ep.table.to_csv())
         events = json.loads(json.dumps(ep.trace.events))  # what trace.jsonl holds
-        room = runner.resolved_config(ep)["room"]
-        processes = metrics.processes_of(ep.library)
-        return {"index": job.index,
-                "episode": metrics.episode_metrics(rows, events, room, processes),
+        return {"index": job.index, "episode": _episode_row(ep, rows, events),
                 "steps": metrics.step_metrics(events),
                 "anticipations": metrics.anticipation_metrics(events),
                 "need_histograms": metrics.need_histograms(rows, ep.needs),
@@ -135,8 +135,15 @@ def probe_job(job: Job) -> dict[str, Any] | None:
         if plugins.blame(exc) is None:
             raise
         return None
-    rows = metrics.read_rows(ep.table.to_csv())
-    return metrics.episode_metrics(rows, ep.trace.events, runner.resolved_config(ep)["room"],
+    return _episode_row(ep, metrics.read_rows(ep.table.to_csv()), ep.trace.events)
+
+
+def _episode_row(ep: Episode, rows: Sequence[metrics.Row],
+                 events: Sequence[metrics.Event]) -> dict[str, Any]:
+    """The episode's episodes.csv row, from its table's rows and its trace's events."""
+    from embodied_pet import runner
+
+    return metrics.episode_metrics(rows, events, runner.resolved_config(ep)["room"],
                                    metrics.processes_of(ep.library))
 
 
