@@ -21,7 +21,7 @@ import contextlib
 import functools
 import multiprocessing
 import signal
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from multiprocessing.connection import Connection
 from multiprocessing.process import BaseProcess
 from pathlib import Path
@@ -59,30 +59,23 @@ class FigureJob(NamedTuple):
 
 def draw(job: FigureJob) -> None:
     """Draw both figures here, in this process."""
-    for part in PARTS:
-        part(job)
+    for piece in pieces(job):
+        piece()
 
 
-def _fig4(job: FigureJob) -> None:
-    from embodied_pet.runner.figures import fig4_needs, read_episode
+def pieces(job: FigureJob) -> list[Callable[[], None]]:
+    """The figures to draw, each on its own, from ``job``'s episode read once (the figure
+    process draws them side by side: :func:`~embodied_pet.side_by_side.side_by_side`, whose
+    forked helpers share the series read here and matplotlib already imported)."""
+    from embodied_pet.runner.figures import fig4_needs, fig5_occurrences, fig5_title, read_episode
 
-    series, _ = read_episode(job.episode, job.processes, job.cell)
-    fig4_needs(series, job.thresholds, job.fig4, processes=job.processes,
-               title=f"Needs and process triggers ({job.body} pet, seed {job.seed})")
-
-
-def _fig5(job: FigureJob) -> None:
-    from embodied_pet.runner.figures import fig5_occurrences, fig5_title, read_episode
-
-    _, counts = read_episode(job.episode, job.processes, job.cell)
-    fig5_occurrences(counts, job.food, job.extent, job.fig5, walls=job.walls,
-                     title=fig5_title(job.processes, job.body), processes=job.processes)
-
-
-PARTS = (_fig4, _fig5)
-"""The figures, each drawn on its own: the figure process draws them side by side
-(:func:`~embodied_pet.side_by_side.side_by_side`: matplotlib is already imported in its
-helpers)."""
+    series, counts = read_episode(job.episode, job.processes, job.cell)
+    title = f"Needs and process triggers ({job.body} pet, seed {job.seed})"
+    return [functools.partial(fig4_needs, series, job.thresholds, job.fig4, title=title,
+                              processes=job.processes),
+            functools.partial(fig5_occurrences, counts, job.food, job.extent, job.fig5,
+                              walls=job.walls, title=fig5_title(job.processes, job.body),
+                              processes=job.processes)]
 
 
 END_SECONDS = 2.0
@@ -170,7 +163,7 @@ def _serve(conn: Connection, parents: Connection) -> None:
         job = conn.recv()
     except (EOFError, OSError):
         return
-    answer = outcome(lambda: side_by_side([functools.partial(part, job) for part in PARTS]))
+    answer = outcome(lambda: side_by_side(pieces(job)))
     with contextlib.suppress(OSError):
         conn.send(answer)
 
