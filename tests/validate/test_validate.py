@@ -263,11 +263,13 @@ def test_the_example_library_runs_and_explains(tmp_path, body):
     assert "S5  goal curiosity is 0" in res.stdout and "p8 is matches(p9)  ->  S3" in res.stdout
     out = tmp_path / "run"
     extra: list[str] = []
-    if body == "dog":  # its long plays: from play's default start explore first wins at 881
-        (tmp_path / "dog.json").write_text('{"dog": {"initial_play": 0.0}}')  # at 361
-        extra = ["--config", str(tmp_path / "dog.json")]
-    ticks = "500" if body == "dog" else "400"
-    res = cli("run", "--library", str(EXAMPLE), "--body", body, "--ticks", ticks, "--out",
+    if body != "grid":  # play held flat: when explore first wins in a physical body's long plays
+        # turns on the last bits of the physics, which differ between machines (the same dog
+        # seed: at tick 881 on one, never in 1500 on another); with play flat curiosity wins
+        # as it reaches 0.8
+        (tmp_path / "flat.json").write_text(f'{{"{body}": {{"play_per_idle_tick": 0.0}}}}')
+        extra = ["--config", str(tmp_path / "flat.json")]
+    res = cli("run", "--library", str(EXAMPLE), "--body", body, "--ticks", "300", "--out",
               str(out), "--no-video", "--no-rerun", "--no-figures", "--quiet", *extra)
     assert res.returncode == 0, res.stderr
     header = (out / "episode.csv").read_text().splitlines()[0].split(",")
