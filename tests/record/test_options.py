@@ -17,6 +17,6 @@ def test_the_mujoco_kinds_cameras_exist_in_the_pet_scene():
 
     root = build_scene()
     cameras = registry.builtin("mujoco").cameras
-    assert cameras and cameras[0] == "overview"
+    assert cameras and cameras[0] == "track"
     for camera in cameras:
         assert root.find("camera", camera) is not None, camera

@@ -216,7 +216,7 @@ def mujoco_physics():
 def test_mujoco_frames_reject_an_unknown_camera_listing_the_model_cameras(mujoco_physics) -> None:
     from embodied_pet.bodies.rendering import MujocoFrames
 
-    with pytest.raises(ValueError, match="'overview', 'chase', 'follow'.*'top'"):
+    with pytest.raises(ValueError, match="'overview', 'track', 'chase', 'follow'.*'top'"):
         MujocoFrames(mujoco_physics, SIZE, camera="top")
 
 

@@ -218,10 +218,32 @@ def build_scene(spec: RoomSpec | None = None) -> mjcf.RootElement:
     pet = _required(root, "body", "pet")
     pet.pos = [x, y, PET_REST_HEIGHT]
     pet.quat = [math.cos(heading / 2), 0.0, 0.0, math.sin(heading / 2)]
+    for tracking in pet.find_all("camera"):
+        if tracking.mode in ("track", "trackcom"):
+            _hold_in_world_axes(tracking, heading)
 
     camera = _required(root, "camera", "overview")
     camera.pos, camera.xyaxes = _overview_pose(spec.size, camera.fovy or 45.0)
     return root
+
+
+def _hold_in_world_axes(camera: Any, heading: float) -> None:
+    """A tracking camera of the pet keeps the world-frame offset and orientation its MJCF gives
+    (written for the pet facing +x): MuJoCo fixes a tracking camera's pose relative to the body
+    as the model is compiled, so the start heading baked into the body would turn it."""
+    if camera.xyaxes is None or any(getattr(camera, a) is not None
+                                    for a in ("quat", "euler", "axisangle", "zaxis")):
+        raise ValueError(f"the pet's tracking camera {camera.name!r} must give its orientation as "
+                         "xyaxes (in world axes, for the pet facing +x)")
+    c, s = math.cos(heading), math.sin(heading)
+
+    def unturned(v: Any) -> list[float]:
+        x, y, z = (float(a) for a in v)
+        return [c * x + s * y, -s * x + c * y, z]
+
+    pos = camera.pos if camera.pos is not None else (0.0, 0.0, 0.0)
+    camera.pos = unturned(pos)
+    camera.xyaxes = unturned(camera.xyaxes[:3]) + unturned(camera.xyaxes[3:])
 
 
 def scaled(spec: RoomSpec, scale: float) -> RoomSpec:

@@ -14,8 +14,9 @@ from embodied_pet.bodies.kind import BodyKind
 from embodied_pet.bodies.mujoco.settings import MujocoSettings
 from embodied_pet.errors import ConfigError, SimulationError
 
-CAMERAS = ("overview", "chase", "follow")
-"""The pet scene's cameras (models/scene.xml, pet.xml)."""
+CAMERAS = ("track", "overview", "chase", "follow")
+"""The pet scene's cameras (models/scene.xml, pet.xml); the first, which follows the pet, is the
+default view (videos, env frames)."""
 
 
 def make(settings: MujocoSettings, seed: int) -> Body:

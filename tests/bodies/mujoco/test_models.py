@@ -111,6 +111,34 @@ def test_overview_and_chase_cameras_exist() -> None:
     assert {"overview", "chase"} <= set(_names(m, mujoco.mjtObj.mjOBJ_CAMERA, m.ncam))
 
 
+@pytest.mark.parametrize("heading", [0.0, 1.0, -2.5])
+def test_the_tracking_cameras_hold_their_world_view_whatever_the_start_heading(
+        heading: float) -> None:
+    """As written in pet.xml (world axes, the pet facing +x): ``track`` 2.5 m south of the pet,
+    looking north 50 degrees down; ``follow`` from the south-west. Without build_scene's turn
+    the start heading baked into the pet body would turn both."""
+    spec = dataclasses.replace(RoomSpec(), pet_start=(0.5, -0.3, heading))
+    physics = PetPhysics.from_mjcf_model(build_scene(spec))
+    m, d = physics.model.ptr, physics.data.ptr
+    physics.place_pet(-1.0, 1.2, heading + 2.0)  # wherever it is now, facing anywhere
+    mujoco.mj_forward(m, d)
+    com = d.subtree_com[m.body("pet").id]
+    track, follow = m.camera("track").id, m.camera("follow").id
+    np.testing.assert_allclose(d.cam_xpos[track] - com, [0.0, -1.607, 1.915], atol=0.05)
+    look = -d.cam_xmat[track].reshape(3, 3)[:, 2]  # a camera looks along its -z
+    np.testing.assert_allclose(look, [0.0, math.cos(math.radians(50)),
+                                      -math.sin(math.radians(50))], atol=2e-3)
+    np.testing.assert_allclose(d.cam_xpos[follow] - com, [-0.8, -0.8, 0.7], atol=0.05)
+
+
+def test_a_tracking_camera_oriented_otherwise_than_by_xyaxes_is_refused() -> None:
+    root = mjcf.from_path(str(model_dir() / "scene.xml"))
+    camera = root.find("camera", "track")
+    camera.xyaxes, camera.zaxis = None, [0.0, 1.0, 1.0]
+    with pytest.raises(ValueError, match="'track' must give its orientation as xyaxes"):
+        models._hold_in_world_axes(camera, 1.0)
+
+
 def test_offscreen_buffer_fits_720p_video() -> None:
     m = mujoco.MjModel.from_xml_path(str(SCENE))
     assert m.vis.global_.offwidth >= 1280 and m.vis.global_.offheight >= 720

@@ -38,6 +38,11 @@
     <body name="pet" pos="0 0 0.04" childclass="pet">
       <freejoint name="pet_root"/>
       <inertial pos="-0.03 0 0.005" mass="1.4" diaginertia="0.0039 0.0039 0.007"/>
+      <!-- track: the showcase's camera, south of the pet and 2.5 m from it, 50 degrees below the
+        horizon (the overview's angle), world axes held (build_scene): the pet about 50 px tall
+        in a 640x480 frame, 2.5 m of the room round it in view -->
+      <camera name="track" mode="trackcom" pos="0 -1.607 1.915" xyaxes="1 0 0 0 0.766 0.643"
+        fovy="45"/>
       <camera name="chase" pos="-0.6 0 0.35" xyaxes="0 -1 0 0.36 0 0.93" fovy="60"/>
       <camera name="follow" mode="trackcom" pos="-0.8 -0.8 0.7"
         xyaxes="0.707 -0.707 0 0.372 0.372 0.851"/>
