@@ -7,7 +7,10 @@ food docks, interior obstacles, the ball, the pet's start pose and the overview 
 
 from __future__ import annotations
 
+import copy
 import dataclasses
+import functools
+import hashlib
 import importlib.resources
 import math
 import os
@@ -199,6 +202,22 @@ def shape_room(root: mjcf.RootElement, spec: RoomSpec) -> None:
     _required(root, "body", "ball").pos = [spec.ball[0], spec.ball[1], BALL_RADIUS]
 
 
+def parsed(path: Path) -> mjcf.RootElement:
+    """``mjcf.from_path(path)``, a fresh copy to shape: the parse (most of a body's build: some
+    0.1 s for scene.xml and its included pet.xml) is done once per process and content of the
+    folder's models, and later builds deep-copy it (about half that)."""
+    content = hashlib.sha256()
+    for model in sorted(path.parent.glob("*.xml")):  # the file and those it may include
+        content.update(model.name.encode() + b"\0" + model.read_bytes() + b"\0")
+    return copy.deepcopy(_parse(str(path), content.hexdigest()))
+
+
+@functools.lru_cache(maxsize=8)
+def _parse(path: str, content: str) -> mjcf.RootElement:
+    """The parsed file; ``content`` (a digest of its folder's models) is part of the key."""
+    return mjcf.from_path(path)
+
+
 def build_scene(spec: RoomSpec | None = None) -> mjcf.RootElement:
     """Loads scene.xml (the wheeled pet in its room) and adapts it to `spec`.
 
@@ -212,7 +231,7 @@ def build_scene(spec: RoomSpec | None = None) -> mjcf.RootElement:
         The MJCF root, ready for `PetPhysics.from_mjcf_model` or `to_xml_string`.
     """
     spec = spec or RoomSpec()
-    root = mjcf.from_path(str(model_dir() / "scene.xml"))
+    root = parsed(model_dir() / "scene.xml")
     shape_room(root, spec)
     x, y, heading = spec.pet_start
     pet = _required(root, "body", "pet")
@@ -264,7 +283,7 @@ def room_scene(spec: RoomSpec, timestep: float) -> mjcf.RootElement:
     sky, off-screen buffer and an overview camera: a larger body is attached into it."""
     k = spec.scale
     unit = scaled(spec, 1.0 / k) if k != 1.0 else spec
-    root = mjcf.from_path(str(model_dir() / "room.xml"))
+    root = parsed(model_dir() / "room.xml")
     shape_room(root, unit)
     if k != 1.0:
         _scale_lengths(root, k)

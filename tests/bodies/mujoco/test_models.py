@@ -71,6 +71,38 @@ def test_model_dir_names_every_path_tried(monkeypatch: pytest.MonkeyPatch,
     assert str(tmp_path / "a" / "models" / "scene.xml") in str(error.value)
 
 
+def test_a_build_is_the_fresh_parses_and_leaves_the_next_build_untouched() -> None:
+    small = room_variant("small")
+    shaped = build_scene(small).to_xml_string()  # parsed once, then copied
+    fresh = mjcf.from_path(str(model_dir() / "scene.xml"))
+    models.shape_room(fresh, small)
+    pet = fresh.find("body", "pet")
+    x, y, heading = small.pet_start
+    pet.pos, pet.quat = [x, y, models.PET_REST_HEIGHT], [math.cos(heading / 2), 0, 0,
+                                                        math.sin(heading / 2)]
+    for camera in pet.find_all("camera"):
+        if camera.mode == "trackcom":
+            models._hold_in_world_axes(camera, heading)
+    fresh.find("camera", "overview").pos, fresh.find("camera", "overview").xyaxes = \
+        models._overview_pose(small.size, 45.0)
+    assert shaped == fresh.to_xml_string()
+    assert build_scene().to_xml_string() != shaped  # the small room's walls stayed in its copy
+    assert build_scene(small).to_xml_string() == shaped
+
+
+def test_an_edited_model_file_is_parsed_again(monkeypatch: pytest.MonkeyPatch,
+                                              tmp_path: Path) -> None:
+    folder = tmp_path / "models"
+    folder.mkdir()
+    for name in ("pet.xml", "room.xml", "scene.xml"):
+        (folder / name).write_text((model_dir() / name).read_text())
+    monkeypatch.setenv(models.MODELS_ENV, str(folder))
+    assert build_scene().find("camera", "chase").fovy == 60
+    pet = folder / "pet.xml"  # an included file: the scene's key names it too
+    pet.write_text(pet.read_text().replace('fovy="60"', 'fovy="70"'))
+    assert build_scene().find("camera", "chase").fovy == 70
+
+
 def test_a_models_variable_naming_a_folder_without_models_is_an_error(
         monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
     monkeypatch.setenv(models.MODELS_ENV, str(tmp_path))
