@@ -148,6 +148,16 @@ def parser() -> argparse.ArgumentParser:
     _add_validate_options(sub.add_parser(
         "validate", help="run a step library on many bodies, rooms and seeds; write metrics, "
                          "parity and a report; exit 1 if a criterion fails"))
+    mine = sub.add_parser("mine", help="mine the anticipations that consistently precede each "
+                                       "step's goal from run folders; write mine.md, mine.html "
+                                       "and mine.csv")
+    mine.add_argument("runs", nargs="+", type=Path, metavar="RUNS",
+                      help="run folders, or folders that hold them (at any depth)")
+    mine.add_argument("--library", help=LIBRARY_HELP.split(" (default")[0] + " (default: the "
+                                        "library the runs ran)")
+    mine.add_argument("--out", type=Path, required=True, help="the folder to write")
+    mine.add_argument("--quiet", action="store_true", help="no progress bar")
+    _add_debug(mine)
     return p
 
 
@@ -269,6 +279,30 @@ def _explain(args: argparse.Namespace) -> int:
     if library.derived_needs:
         print()
         print(render_derived(library.derived_needs))
+    return 0
+
+
+def _mine(args: argparse.Namespace) -> int:
+    from embodied_pet.learning import Memory, mine
+    from embodied_pet.learning import report as mine_report
+    from embodied_pet.runner.folder import RunFolder
+
+    bar = _Progress(args.quiet, "episode", "mine")
+    try:
+        memory = Memory.from_folders(args.runs, progress=bar.at)
+    finally:
+        bar.close()
+    config_mod.refuse_empty("--library", args.library)
+    names = memory.libraries()
+    if args.library is None and len(names) > 1:
+        raise ConfigError(f"mine: the runs ran {len(names)} libraries ({', '.join(names)}); "
+                          "name the one to mine against with --library")
+    mined = mine(memory, config_mod.load_library(args.library or names[0]))
+    with RunFolder(args.out) as folder:
+        mine_report.write(mined, folder)
+    for line in mine_report.summary_lines(mined):
+        print(line)
+    print(f"report: {args.out / 'mine.md'} (and mine.html, mine.csv)")
     return 0
 
 
@@ -455,7 +489,8 @@ def _command(argv: list[str]) -> int:
         argv = ["run", *argv]  # options alone are run's
     args = parser().parse_args(argv)
     logging.getLogger("absl").setLevel(logging.ERROR)  # dm_control.mjcf's parser warnings
-    commands = {"explain": _explain, "validate": _validate, "run": _run, "compare": _compare}
+    commands = {"explain": _explain, "validate": _validate, "run": _run, "compare": _compare,
+                "mine": _mine}
     return commands[args.command](args)
 
 
