@@ -19,6 +19,7 @@ from embodied_pet import __version__, interrupts, plugins
 from embodied_pet import config as config_mod
 from embodied_pet.bodies import registry
 from embodied_pet.bodies.kind import BodyKind
+from embodied_pet.config.checks import integer
 from embodied_pet.core.library import LibraryError
 from embodied_pet.errors import (
     EXIT_BAD_INPUT,
@@ -43,6 +44,8 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message} (see --help)\n")
 
 
+DEFAULT_POOL = "embodied_pet.skills.pool:POOL"
+"""The step pool ``learn`` explores by default: the paper's S1, S2 and S3."""
 LIBRARY_HELP = ("step library, 'module:attr' or 'path/to/file.py:attr' (default: the paper's pet, "
                 "embodied_pet.skills.pet:LIBRARY)")
 
@@ -153,11 +156,34 @@ def parser() -> argparse.ArgumentParser:
                                        "and mine.csv")
     mine.add_argument("runs", nargs="+", type=Path, metavar="RUNS",
                       help="run folders, or folders that hold them (at any depth)")
-    mine.add_argument("--library", help=LIBRARY_HELP.split(" (default")[0] + " (default: the "
-                                        "library the runs ran)")
+    mine.add_argument("--library", help=LIBRARY_HELP.split(" (default")[0] + " whose "
+                                        "declarations the runs are held against (default: the "
+                                        "library they ran)")
     mine.add_argument("--out", type=Path, required=True, help="the folder to write")
     mine.add_argument("--quiet", action="store_true", help="no progress bar")
     _add_debug(mine)
+    learn = sub.add_parser("learn", help="discover a pool's process paths by exploring; write "
+                                         "the learned library (learned.py) and its evidence")
+    learn.add_argument("--pool", default=DEFAULT_POOL,
+                       help=f"step pool, 'module:attr' or 'path/to/file.py:attr' (default "
+                            f"{DEFAULT_POOL}: the paper's S1, S2, S3)")
+    learn.add_argument("--bodies", default="grid,mujoco",
+                       help=f"bodies to explore on, comma-separated: {_bodies_help()} "
+                            "(default grid,mujoco)")
+    learn.add_argument("--rounds", type=int, default=4,
+                       help="rotation rounds: each runs one episode per candidate process step "
+                            "on every body (default 4)")
+    learn.add_argument("--confirm", type=int, default=3,
+                       help="seeds on which a need's contenders are compared again, the other "
+                            "needs at their best (default 3; the paper's pool: at most 16 + "
+                            "2 x 4 x 3 = 40 episodes per body, the limit is 50)")
+    learn.add_argument("--ticks", type=int, default=2000, help="ticks per episode (default 2000)")
+    learn.add_argument("--seed", type=int, default=1000,
+                       help="round r explores on seed + r (default 1000)")
+    learn.add_argument("--workers", type=int, help="parallel episodes (default: the cores)")
+    learn.add_argument("--out", type=Path, required=True, help="the folder to write")
+    learn.add_argument("--quiet", action="store_true", help="no progress bar")
+    _add_debug(learn)
     return p
 
 
@@ -287,22 +313,57 @@ def _mine(args: argparse.Namespace) -> int:
     from embodied_pet.learning import report as mine_report
     from embodied_pet.runner.folder import RunFolder
 
+    config_mod.refuse_empty("--library", args.library)
+    chosen = config_mod.load_library(args.library) if args.library else None
     bar = _Progress(args.quiet, "episode", "mine")
     try:
         memory = Memory.from_folders(args.runs, progress=bar.at)
     finally:
         bar.close()
-    config_mod.refuse_empty("--library", args.library)
     names = memory.libraries()
-    if args.library is None and len(names) > 1:
+    if len(names) > 1:  # one library's declarations hold another's runs to the wrong steps
         raise ConfigError(f"mine: the runs ran {len(names)} libraries ({', '.join(names)}); "
-                          "name the one to mine against with --library")
-    mined = mine(memory, config_mod.load_library(args.library or names[0]))
+                          "mine the runs of one library at a time")
+    mined = mine(memory, chosen or config_mod.load_library(names[0]))
     with RunFolder(args.out) as folder:
         mine_report.write(mined, folder)
     for line in mine_report.summary_lines(mined):
         print(line)
     print(f"report: {args.out / 'mine.md'} (and mine.html, mine.csv)")
+    return 0
+
+
+def _learn(args: argparse.Namespace) -> int:
+    from embodied_pet.learning import discovery
+    from embodied_pet.runner.folder import RunFolder
+
+    config_mod.refuse_empty("--pool", args.pool)
+    bodies = list(dict.fromkeys(registry.canonical(b) for b in _names(args.bodies)))
+    integer(args.ticks, "--ticks", 1, config_mod.MAX_TICKS)
+    integer(args.seed, "--seed", 0, config_mod.MAX_SEED)
+    if args.workers is not None:
+        integer(args.workers, "--workers", 1, 256)
+    registry.get_all(bodies)  # bad input before any episode
+    discovery.check_budget(discovery.load_pool(args.pool), args.rounds, args.confirm)
+    bar = _Progress(args.quiet, "episode", "explore")
+    try:
+        found = discovery.explore(args.pool, bodies, args.rounds, args.confirm, args.ticks,
+                                  args.seed, args.workers, progress=bar.at)
+    finally:
+        bar.close()
+    with RunFolder(args.out) as folder:
+        discovery.write(found, folder)
+        from embodied_pet.learning import figure
+
+        figure.draw(found, folder.file("discovery.png"))
+    print(f"{found.episodes_per_body()} exploration episodes of {args.ticks} ticks per body "
+          f"({', '.join(found.bodies)})")
+    for event in found.events:
+        if event["kind"] in ("link", "chosen"):
+            print(f"  {event['evidence']}")
+    print(f"learned library: {args.out / 'learned.py'} (and discovery.md, discovery.jsonl, "
+          f"discovery.png); "
+          f"embodied-pet explain --library {args.out / 'learned.py'}")
     return 0
 
 
@@ -490,7 +551,7 @@ def _command(argv: list[str]) -> int:
     args = parser().parse_args(argv)
     logging.getLogger("absl").setLevel(logging.ERROR)  # dm_control.mjcf's parser warnings
     commands = {"explain": _explain, "validate": _validate, "run": _run, "compare": _compare,
-                "mine": _mine}
+                "mine": _mine, "learn": _learn}
     return commands[args.command](args)
 
 

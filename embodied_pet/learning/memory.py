@@ -52,7 +52,8 @@ class StepRun:
             goal carries its value).
         start, end: the ticks of its entry and its end.
         outcome: ``done`` (the goal reached), ``failed`` or ``preempted``.
-        maintain: a maintenance run (the process path had reached its goal already).
+        maintain: a maintenance run (the process path had reached its goal already), or a run
+            inside one.
         checks: the checks at its path and below, in order.
     """
 
@@ -137,10 +138,20 @@ def _episode(folder: Path) -> Episode:
     config = _json(folder / CONFIG)
     try:
         cfg = config["config"]
-        return Episode(folder, str(cfg["body"]), int(config["seed"]), str(cfg["library"]))
-    except (KeyError, TypeError, ValueError) as exc:
+        episode = Episode(folder, str(cfg["body"]), int(config["seed"]), str(cfg["library"]))
+        trace = cfg.get("trace", "full")
+    except KeyError as exc:
         raise ConfigError(f"mine: {str(folder / CONFIG)!r} is not a run's configuration "
-                          f"(missing {exc}); give folders that 'embodied-pet run' wrote") from None
+                          f"(it has no {exc}); give folders that 'embodied-pet run' wrote") \
+            from None
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(f"mine: {str(folder / CONFIG)!r} is not a run's configuration "
+                          f"({exc}); give folders that 'embodied-pet run' wrote") from None
+    if trace != "full":
+        raise ConfigError(f"mine: {str(folder)!r} was run with --trace {trace}, which leaves out "
+                          "the step entries and anticipation checks mining reads; run it again "
+                          "with --trace full (the default)")
+    return episode
 
 
 def _json(path: Path) -> Any:
@@ -175,8 +186,8 @@ def _not_an_event(path: Path, number: int, why: str) -> str:
 class _Open:
     """A step run under way while the trace is read."""
 
-    def __init__(self, event: dict[str, Any]) -> None:
-        self.event = event
+    def __init__(self, event: dict[str, Any], maintain: bool) -> None:
+        self.event, self.maintain = event, maintain
         self.checks: list[Check] = []
 
 
@@ -195,7 +206,13 @@ def _read(e: dict[str, Any], open_runs: dict[str, _Open], episode: Episode) -> I
     """One trace event: a step run begins, gets a check, or ends (then it is yielded)."""
     kind = e.get("kind")
     if kind == "step_entered":
-        open_runs[e["path"]] = _Open(e)
+        path = e["path"]
+        if path in open_runs:
+            raise ValueError(f"{path} entered again while its run is open")
+        # a run inside a maintenance run maintains too (the trace marks only the top step's)
+        maintain = bool(e.get("maintain")) or any(
+            run.maintain for under, run in open_runs.items() if path.startswith(under + "/"))
+        open_runs[path] = _Open(e, maintain)
     elif kind == "anticipation":
         check = Check(e["condition"], e["step"], _held(e), int(e["tick"]))
         path = e["path"]
@@ -204,13 +221,12 @@ def _read(e: dict[str, Any], open_runs: dict[str, _Open], episode: Episode) -> I
                 run.checks.append(check)
     elif kind in ENDS:
         ended = open_runs.pop(e["path"], None)
-        if ended is None:  # a run entered before the trace began (none today)
-            return
+        if ended is None:
+            raise ValueError(f"{e['path']} ends without having been entered")
         entered = ended.event
         yield StepRun(str(episode.folder), episode.body, episode.seed, entered["process"],
                       entered["path"], entered["step"], e["goal"], int(entered["tick"]),
-                      int(e["tick"]), ENDS[kind], bool(entered.get("maintain", False)),
-                      tuple(ended.checks))
+                      int(e["tick"]), ENDS[kind], ended.maintain, tuple(ended.checks))
 
 
 def _held(event: dict[str, Any]) -> bool:

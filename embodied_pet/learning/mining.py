@@ -202,6 +202,8 @@ def _evidence(body: str, step: Step, runs: list[StepRun], children: set[str]) ->
         reached = run.outcome == "done"
         last: dict[tuple[str, str], int] = {}
         for check in run.checks:
+            if check.by == step.name and check.condition not in own:
+                continue  # a check the library does not declare (memory of another library)
             if check.by != step.name and (check.by not in children or check.condition in own):
                 continue  # deeper than a direct child (its own evidence), or the child's check
                 # of what it realises for this step (this step's own check counts that)

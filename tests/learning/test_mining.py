@@ -10,6 +10,7 @@ from typing import Any
 import pytest
 
 from embodied_pet import config, runner
+from embodied_pet.errors import ConfigError
 from embodied_pet.learning import Memory, mine
 from embodied_pet.learning import report as mine_report
 from embodied_pet.learning.mining import CONFIRMED_AT
@@ -168,14 +169,66 @@ def test_mine_refuses_what_is_no_run_folder_in_one_line(tmp_path: Path) -> None:
     assert not (tmp_path / "o").exists()
 
 
-def test_runs_of_two_libraries_need_the_library_named(tmp_path: Path) -> None:
+def test_runs_of_two_libraries_are_refused_whatever_the_library_named(tmp_path: Path) -> None:
     _folder(tmp_path / "runs" / "a", _s1_run(0, [True], "done"))
     other = _folder(tmp_path / "runs" / "b", _s1_run(0, [True], "done"))
     cfg = json.loads((other / "config.json").read_text())
     cfg["config"]["library"] = str(PLANTED) + ":LIBRARY"
     (other / "config.json").write_text(json.dumps(cfg))
-    res = cli("mine", str(tmp_path / "runs"), "--out", str(tmp_path / "o"))
-    assert res.returncode == 2 and "name the one to mine against with --library" in one_line(res)
-    res = cli("mine", str(tmp_path / "runs"), "--library", config.DEFAULT_LIBRARY, "--out",
-              str(tmp_path / "o"))
+    for extra in ([], ["--library", config.DEFAULT_LIBRARY]):
+        res = cli("mine", str(tmp_path / "runs"), *extra, "--out", str(tmp_path / "o"))
+        assert res.returncode == 2 and "mine the runs of one library at a time" in one_line(res)
+    res = cli("mine", str(tmp_path / "runs" / "a"), "--library", str(PLANTED), "--out",
+              str(tmp_path / "o"))  # one library's runs held against another's declarations
     assert res.returncode == 0, res.stderr
+
+
+S0 = {"process": "hunger", "path": "hunger/S0", "step": "S0"}
+
+
+def test_nested_runs_give_each_step_its_own_checks_and_the_next_link_as_a_proposal(
+        tmp_path: Path) -> None:
+    """S0 > S1 > S2: S0 declares p1 is 0.5 (S1 done), gets S1's p2 is 1 as a proposal, and not
+    S2's p7 (a grandchild's check); a maintenance S0 run keeps its S1 run out too."""
+    def s0(start: int, maintain: bool = False) -> list[dict]:
+        inner = _s1_run(start + 1, [True, True], "done")
+        return ([{"tick": start, "kind": "step_entered", **S0, "goal": "hunger is 0",
+                  **({"maintain": True} if maintain else {})}] + inner
+                + [{"tick": start + 4, "kind": "anticipation", **S0, "source": "p1",
+                    "condition": "p1 is 0.5", "expected": 0.5, "observed": "S1 done",
+                    "matched": True},
+                   {"tick": start + 6, "kind": "step_done", **S0, "goal": "hunger is 0"}])
+    events = s0(0) + s0(10) + s0(20, maintain=True)
+    mined = mine(Memory.from_folders([_folder(tmp_path / "r", events)]), pet.LIBRARY)
+    rows = {(e.condition, e.checked_by): e for e in mined.of("grid", "S0")}
+    assert set(rows) == {("p1 is 0.5", "S0"), ("p2 is 1", "S1")}  # no p7 from S2
+    assert (rows[("p1 is 0.5", "S0")].reached, rows[("p1 is 0.5", "S0")].lead) == (2, 2.0)
+    proposal = rows[("p2 is 1", "S1")]
+    assert (proposal.held, proposal.checks, proposal.verdict) == (4, 4, "proposed")
+    s1 = mined.find("grid", "S1", "p2 is 1")
+    assert s1 is not None and s1.reached == 2  # the S1 run inside the maintenance run is out
+
+
+@pytest.mark.parametrize("failed_checks, verdict", [(4, "confirmed"), (5, "weak")])
+def test_failed_runs_speak_against_a_condition_from_five_checks_on(
+        tmp_path: Path, failed_checks: int, verdict: str) -> None:
+    events = _s1_run(0, [True] * 19 + [False], "done")  # 0.95
+    events += [e for i in range(failed_checks) for e in _s1_run(100 + 10 * i, [True], "failed")]
+    p2 = mine(Memory.from_folders([_folder(tmp_path / "r", events)]), pet.LIBRARY).find(
+        "grid", "S1", "p2 is 1")
+    assert p2 is not None and p2.verdict == verdict
+
+
+def test_a_summary_trace_or_a_broken_one_is_refused_naming_why(tmp_path: Path) -> None:
+    summary = _folder(tmp_path / "summary", _s1_run(0, [True], "done"))
+    cfg = json.loads((summary / "config.json").read_text())
+    cfg["config"]["trace"] = "summary"
+    (summary / "config.json").write_text(json.dumps(cfg))
+    with pytest.raises(ConfigError, match="--trace summary.*run it again with --trace full"):
+        Memory.from_folders([summary])
+    twice = _s1_run(0, [True], "done")
+    twice.insert(1, twice[0])
+    with pytest.raises(ConfigError, match="line 2 of .* entered again while its run is open"):
+        Memory.from_folders([_folder(tmp_path / "twice", twice)])
+    with pytest.raises(ConfigError, match="line 1 of .* ends without having been entered"):
+        Memory.from_folders([_folder(tmp_path / "end", _s1_run(0, [True], "done")[-1:])])
