@@ -23,13 +23,19 @@ class NeedGoal:
     """A need a process must bring to 0, and the activity that serves it (its efficiency).
 
     Attributes:
-        need: the need's name (``hunger``); its process is named after it.
+        need: the need's name (``hunger``).
         activity, served_by: as :class:`~embodied_pet.core.library.ProcessSpec`'s.
+        process: its process's name; the need's when empty.
     """
 
     need: str
     activity: str = ""
     served_by: ServedBy | None = None
+    process: str = ""
+
+    @property
+    def process_name(self) -> str:
+        return self.process or self.need
 
 
 @dataclass(frozen=True)
@@ -41,7 +47,7 @@ class StepPool:
         primitives: symbol -> spec of every primitive the steps and the learnt paths may use.
         steps: the steps; a step's children are ignored (discovery links them by their goals).
         needs: the needs, each of which gets a process.
-        policies: the arbiter's policies, one per need (its process is named after the need).
+        policies: the arbiter's policies, one per need's process.
         root_max_conflicts: consecutive conflicting iterations a learnt process step tolerates.
         derived_needs: as the library's.
         description: one line.
@@ -64,12 +70,13 @@ class StepPool:
         if not names or len(set(names)) != len(names):
             raise ValueError(f"pool {self.name}: its steps must be at least one, each name once, "
                              f"got {names}")
-        needs = {n.need for n in self.needs}
+        needs = {n.process_name: n.need for n in self.needs}
         for policy in self.policies:
-            if policy.process != policy.need or policy.need not in needs:
-                raise ValueError(f"pool {self.name}: policy {policy.process!r} must serve one of "
-                                 f"its needs {sorted(needs)} under the need's name")
-        missing = sorted(needs - {p.need for p in self.policies})
+            if needs.get(policy.process) != policy.need:
+                raise ValueError(f"pool {self.name}: policy {policy.process!r} ({policy.need}) "
+                                 f"must be one of its needs' processes "
+                                 f"{sorted(f'{p} ({n})' for p, n in needs.items())}")
+        missing = sorted(set(needs) - {p.process for p in self.policies})
         if missing:
-            raise ValueError(f"pool {self.name}: needs {missing} have no policy; without one "
-                             "their process never turns on (give a TriggerPolicy for each)")
+            raise ValueError(f"pool {self.name}: processes {missing} have no policy; without "
+                             "one a process never turns on (give a TriggerPolicy for each)")

@@ -56,9 +56,10 @@ class Candidate(NamedTuple):
     """A need's process step to try.
 
     Attributes:
-        kind: ``via`` (anticipate a pool step's goal, realised by that step) or ``follow`` (a
-            direction sensor, through the pool step with the emerging goal on the heading).
-        target: the pool step (``via``) or the sensor (``follow``).
+        kind: ``step`` (a pool step whose goal is on the need: itself), ``via`` (anticipate a
+            pool step's goal, realised by that step) or ``follow`` (a direction sensor, through
+            the pool step with the emerging goal on the heading).
+        target: the pool step (``step``, ``via``) or the sensor (``follow``).
         through: ``follow``'s movement step; empty for ``via``.
     """
 
@@ -67,6 +68,8 @@ class Candidate(NamedTuple):
     through: str = ""
 
     def describe(self) -> str:
+        if self.kind == "step":
+            return f"{self.target} itself"
         return (f"via {self.target}" if self.kind == "via"
                 else f"follow {self.target} through {self.through}")
 
@@ -92,10 +95,18 @@ def links(pool: StepPool) -> dict[str, tuple[str, ...]]:
                 todo.extend(out[name])
         return False
 
+    def realises(child: Step, anticipation: Condition) -> bool:
+        """The executor runs ``child`` for ``anticipation``: same source, and the child's goal
+        is assigned from it or is the very value it expects (S2's p2 is 1 cannot realise an
+        anticipation that the smell falls)."""
+        goal = child.goal
+        return goal.source == anticipation.source and (
+            goal.expected is ASSIGNED or goal.expected == anticipation.expected)
+
     for step in pool.steps:
         for anticipation in step.anticipations:
             for other in pool.steps:
-                if (other is not step and goal_of[other.name] == anticipation.source
+                if (other is not step and realises(other, anticipation)
                         and other.name not in out[step.name]
                         and not any(goal_of[c] == anticipation.source for c in out[step.name])
                         and not reaches(other.name, step.name)):
@@ -127,10 +138,14 @@ def linked_steps(pool: StepPool) -> dict[str, Step]:
     return {s.name: build(s.name) for s in pool.steps}
 
 
-def candidates(pool: StepPool) -> list[Candidate]:
-    """Every process step to try for a need: via each pool step with a definite goal, then
-    following each direction sensor through each step whose goal on a Vector is assigned."""
-    out = [Candidate("via", s.name) for s in pool.steps if s.goal.expected is not ASSIGNED]
+def candidates(pool: StepPool, need: str) -> list[Candidate]:
+    """Every process step to try for ``need``: a pool step whose goal is on the need itself
+    (``step``), then via each pool step with a definite goal on a primitive, then following
+    each direction sensor through each step whose goal on a Vector is assigned."""
+    needs = {g.need for g in pool.needs}
+    out = [Candidate("step", s.name) for s in pool.steps if s.goal.source == need]
+    out += [Candidate("via", s.name) for s in pool.steps
+            if s.goal.expected is not ASSIGNED and s.goal.source not in needs]
     for mover in pool.steps:
         heading = pool.primitives.get(mover.goal.source)
         if mover.goal.expected is not ASSIGNED or heading is None or heading.outcome != "Vector":
@@ -145,6 +160,8 @@ def root_step(pool: StepPool, need: str, candidate: Candidate, name: str,
               steps: Mapping[str, Step]) -> Step:
     """The need's process step for ``candidate``."""
     goal = Condition(need, 0.0)
+    if candidate.kind == "step":
+        return steps[candidate.target]
     if candidate.kind == "via":
         child = steps[candidate.target]
         return Step(name, goal, (child.goal,), children=(child,),
@@ -166,9 +183,9 @@ def build_library(pool_name: str, chosen: Mapping[str, Sequence[str]],
     learned module calls, and each exploration episode's library."""
     pool = load_pool(pool_name)
     steps = linked_steps(pool)
-    options = candidates(pool)
     processes = []
     for i, goal in enumerate(pool.needs):
+        options = candidates(pool, goal.need)
         if goal.need not in chosen:
             raise ConfigError(f"learned library {name}: no process step for need {goal.need!r}")
         try:
@@ -180,7 +197,7 @@ def build_library(pool_name: str, chosen: Mapping[str, Sequence[str]],
                               f"not a candidate of pool {pool.name}; one of "
                               f"{[tuple(c) for c in options]}")
         root = root_step(pool, goal.need, candidate, f"L{i}", steps)  # type: ignore[arg-type]
-        processes.append(ProcessSpec(goal.need, goal.need, (root,), goal.activity,
+        processes.append(ProcessSpec(goal.process_name, goal.need, (root,), goal.activity,
                                      goal.served_by))
     return StepLibrary(name=name, primitives=pool.primitives, processes=tuple(processes),
                        policies=pool.policies, derived_needs=pool.derived_needs,
@@ -210,7 +227,7 @@ class Discovery:
 
     Attributes:
         pool: the pool's name; bodies: the bodies explored on; ticks: per episode.
-        candidates: the candidates tried (the same for every need).
+        candidates: the candidates tried, per need.
         links: parent -> children.
         trials: every exploration episode, in order.
         chosen: the candidate kept per need.
@@ -222,7 +239,7 @@ class Discovery:
     pool: str
     bodies: list[str]
     ticks: int
-    candidates: list[Candidate]
+    candidates: dict[str, list[Candidate]]
     links: dict[str, tuple[str, ...]]
     trials: list[Trial]
     chosen: dict[str, Candidate]
@@ -236,20 +253,27 @@ class Discovery:
         return build_library(self.pool, {n: tuple(c) for n, c in self.chosen.items()})
 
 
+def options_of(pool: StepPool) -> dict[str, list[Candidate]]:
+    """Each need's candidates (:func:`candidates`)."""
+    return {g.need: candidates(pool, g.need) for g in pool.needs}
+
+
 def budget(pool: StepPool, rounds: int, confirm: int) -> int:
-    """The most exploration episodes per body: ``rounds`` rotation rounds of every candidate,
-    then up to every candidate of every need on ``confirm`` seeds."""
-    n = len(candidates(pool))
-    return rounds * n + len(pool.needs) * n * confirm
+    """The most exploration episodes per body: ``rounds`` rotation rounds (each as many
+    episodes as the need with the most candidates has), then up to every candidate of every
+    need on ``confirm`` seeds."""
+    counts = [len(c) for c in options_of(pool).values()]
+    return rounds * max(counts) + sum(counts) * confirm
 
 
 def check_budget(pool: StepPool, rounds: int, confirm: int) -> None:
-    """Raises ConfigError when the stated budget is empty or above
-    :data:`MAX_EPISODES_PER_BODY`."""
-    n = len(candidates(pool))
-    if not n:
-        raise ConfigError(f"pool {pool.name}: no candidate process step (it has no step with a "
-                          "definite goal and no movement step with an assigned heading goal)")
+    """Raises ConfigError for a need without candidates, or a stated budget that is empty or
+    above :data:`MAX_EPISODES_PER_BODY`."""
+    for need, options in options_of(pool).items():
+        if not options:
+            raise ConfigError(f"pool {pool.name}: no candidate process step for {need} (no step "
+                              f"with a goal on {need}, none with a definite goal on a primitive, "
+                              "and no movement step with an assigned heading goal)")
     if rounds < 1:
         raise ConfigError(f"--rounds must be at least 1 (each round runs every candidate once), "
                           f"got {rounds}")
@@ -257,23 +281,27 @@ def check_budget(pool: StepPool, rounds: int, confirm: int) -> None:
         raise ConfigError(f"--confirm must be 0 or more seeds, got {confirm}")
     most = budget(pool, rounds, confirm)
     if most > MAX_EPISODES_PER_BODY:
-        fits = (MAX_EPISODES_PER_BODY - min(rounds, n) * n) // (n * len(pool.needs))
+        counts = [len(c) for c in options_of(pool).values()]
+        n = max(counts)
+        fits = (MAX_EPISODES_PER_BODY - min(rounds, n) * n) // sum(counts)
         hint = (f"e.g. --rounds {min(rounds, n)} --confirm {fits}" if fits >= 0 else
-                f"the pool's {n} candidates need {n} episodes a round: give it fewer steps")
+                f"a round of the pool's {n} candidates is {n} episodes: give it fewer steps")
         raise ConfigError(
             f"--rounds {rounds} and --confirm {confirm} give up to {most} exploration episodes "
-            f"per body ({n} candidates a round, {len(pool.needs)} needs), above the "
-            f"{MAX_EPISODES_PER_BODY} allowed; {hint}")
+            f"per body ({n} a round, {sum(counts)} candidates of {len(counts)} needs), above "
+            f"the {MAX_EPISODES_PER_BODY} allowed; {hint}")
 
 
 def rotation(pool: StepPool, bodies: Sequence[str], rounds: int, seed: int) -> list[Trial]:
-    """The first stage, bodies outermost: round r pairs candidate i of the first need with
-    candidate i + r*k of need k (mod their count), on seed ``seed + r``. With two needs, over
-    as many rounds as candidates each candidate of one meets each of the other's once."""
-    options = candidates(pool)
-    return [Trial("rotation", body, seed + r, {g.need: options[(i + r * k) % len(options)]
-                                               for k, g in enumerate(pool.needs)})
-            for body in bodies for r in range(rounds) for i in range(len(options))]
+    """The first stage, bodies outermost: episode i of round r gives need k its candidate
+    i + r*k (mod its count), on seed ``seed + r``. With two needs of n candidates each, over n
+    rounds each candidate of one meets each of the other's once."""
+    options = options_of(pool)
+    n = max(len(c) for c in options.values())
+    return [Trial("rotation", body, seed + r,
+                  {g.need: options[g.need][(i + r * k) % len(options[g.need])]
+                   for k, g in enumerate(pool.needs)})
+            for body in bodies for r in range(rounds) for i in range(n)]
 
 
 def explore(pool_name: str, bodies: Sequence[str], rounds: int = 4, confirm: int = 3,
@@ -301,7 +329,7 @@ def explore(pool_name: str, bodies: Sequence[str], rounds: int = 4, confirm: int
     pool = load_pool(pool_name)
     check_budget(pool, rounds, confirm)
     bodies = list(dict.fromkeys(bodies))  # a body named twice is explored once
-    options = candidates(pool)
+    options = options_of(pool)
     total = [budget(pool, rounds, confirm) * len(bodies)]  # exact once the rotation is done
     done = [0]
 
@@ -312,12 +340,13 @@ def explore(pool_name: str, bodies: Sequence[str], rounds: int = 4, confirm: int
 
     trials = _run(pool_name, pool, rotation(pool, bodies, rounds, seed), ticks, workers, note)
     events: list[dict[str, Any]] = []
-    first = {g.need: _scores(trials, g.need, options, bodies) for g in pool.needs}
-    best = {need: _best(table, options) for need, table in first.items()}
+    first = {g.need: _scores(trials, g.need, options[g.need], bodies) for g in pool.needs}
+    best = {need: _best(table, options[need]) for need, table in first.items()}
     scores: dict[str, dict[Candidate, dict[str, float | None]]] = dict(first)
     confirming: list[Trial] = []
     seeds = [seed + rounds + j for j in range(confirm)]
-    compared = {g.need: [c for c in options if _served(first[g.need][c])] for g in pool.needs}
+    compared = {g.need: [c for c in options[g.need] if _served(first[g.need][c])]
+                for g in pool.needs}
     compared = {n: cs for n, cs in compared.items() if len(cs) > 1 and seeds}
     total[0] = len(trials) + sum(len(cs) for cs in compared.values()) * len(seeds) * len(bodies)
     ran: dict[tuple[str, int, str], Trial] = {}  # a confirming episode is run once
@@ -371,7 +400,8 @@ def _run(pool_name: str, pool: StepPool, trials: list[Trial], ticks: int,
         if "error" in result:
             trial.error = result["error"]
             continue
-        trial.efficiency = {g.need: _number(result["episode"].get(f"{g.need}.efficiency"))
+        row = result["episode"]  # its metrics are named by process
+        trial.efficiency = {g.need: _number(row.get(f"{g.process_name}.efficiency"))
                             for g in pool.needs}
         trial.anticipations = result["anticipations"]
     return trials
@@ -396,7 +426,7 @@ def _jobs(trials: list[Trial], module: Path, ticks: int) -> list[Job]:
         t.body for t in trials)]))
     jobs: list[Job] = []
     for trial in trials:
-        base = config.validate({**config.defaults(), "library": f"{module}:{_attr(trial)}"})
+        base = config.resolve(None, f"{module}:{_attr(trial)}")  # its policies' arbiter levels
         spec = registry.canonical(trial.body)
         kind = kinds[spec]
         room = kind.resolve_room("default") or "default"

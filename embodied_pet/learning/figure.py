@@ -28,7 +28,7 @@ def draw(d: Discovery, path: Path) -> None:
         for b, body in enumerate(d.bodies):
             trials = [t for t in d.trials if t.body == body]
             colour = colours[b % len(colours)]
-            for c, candidate in enumerate(d.candidates):
+            for c, candidate in enumerate(d.candidates[need]):
                 xs = [i + 1 for i, t in enumerate(trials)
                       if t.chosen[need] == candidate and t.efficiency.get(need) is not None]
                 ys = [trials[x - 1].efficiency[need] for x in xs]

@@ -31,7 +31,7 @@ PAPER_CHOICE = {"hunger": ("via", "S1"), "play": ("follow", "p9", "S3")}
 
 def test_the_pool_links_by_goal_source_and_offers_four_candidates() -> None:
     assert discovery.links(POOL) == {"S1": ("S2",), "S2": ("S3",), "S3": ()}
-    assert discovery.candidates(POOL) == [
+    assert discovery.candidates(POOL, "hunger") == discovery.candidates(POOL, "play") == [
         Candidate("via", "S1"), Candidate("via", "S2"),
         Candidate("follow", "p7", "S3"), Candidate("follow", "p9", "S3")]
 
@@ -56,8 +56,39 @@ def test_a_link_that_would_close_a_cycle_is_left_out() -> None:
     assert discovery.linked_steps(pool)["A"].children[0].name == "B"
 
 
+def test_a_link_needs_the_childs_goal_to_be_what_the_parent_expects() -> None:
+    falls = Step("F", Condition("p1", Amplitude(0.5)), (Condition("p2", Change(-1)),))
+    pool = StepPool("falls", pet.PRIMITIVES, (falls, POOL.steps[1]),
+                    (NeedGoal("hunger", "eating"),), pet.LIBRARY.policies[:1])
+    assert discovery.links(pool) == {"F": (), "S2": ()}  # S2 makes p2 1, F expects -1
+
+
+EXPLORER = str(Path(__file__).parent / "libs" / "explorer_pool.py")
+
+
+def test_a_step_whose_goal_is_on_a_need_is_that_needs_own_candidate() -> None:
+    pool = discovery.load_pool(EXPLORER)
+    assert discovery.links(pool)["S5"] == ("S3",)  # not S2: S5 expects the smell to fall
+    options = discovery.options_of(pool)
+    assert options["curiosity"][0] == Candidate("step", "S5")
+    assert Candidate("via", "S5") not in options["hunger"] + options["play"]
+    assert discovery.budget(pool, 4, 2) == 4 * 5 + (4 + 5 + 4) * 2
+
+
+@pytest.mark.slow
+def test_an_unseen_pool_with_three_needs_learns_a_path_for_each(tmp_path: Path) -> None:
+    found = discovery.explore(EXPLORER, ["grid"], rounds=5, confirm=1, ticks=600, seed=7)
+    assert set(found.chosen) == {"hunger", "curiosity", "play"}
+    assert found.chosen["play"] == Candidate("follow", "p9", "S3")
+    assert found.episodes_per_body() <= 50
+    library = found.library()
+    assert [p.name for p in library.processes] == ["hunger", "explore", "play"]
+    assert library.derived_needs and library.derived_needs[0].name == "curiosity"
+
+
 def test_a_pool_refuses_a_policy_for_a_need_it_lacks() -> None:
-    with pytest.raises(ValueError, match="policy 'play' must serve one of its needs"):
+    with pytest.raises(ValueError, match="policy 'play' \\(play\\) must be one of its needs' "
+                                         "processes"):
         StepPool("p", pet.PRIMITIVES, POOL.steps, (NeedGoal("hunger", "eating"),),
                  pet.LIBRARY.policies)
 
@@ -138,7 +169,7 @@ def test_a_need_no_candidate_served_is_an_error_and_no_library(tmp_path: Path) -
 def test_the_rotation_pairs_every_candidate_of_one_need_with_every_one_of_the_other() -> None:
     trials = discovery.rotation(POOL, ["grid"], 4, 7)
     pairs = [(t.chosen["hunger"], t.chosen["play"]) for t in trials]
-    options = discovery.candidates(POOL)
+    options = discovery.candidates(POOL, "hunger")
     assert sorted(pairs) == sorted((h, p) for h in options for p in options)
     assert [t.seed for t in trials] == [7] * 4 + [8] * 4 + [9] * 4 + [10] * 4
 
