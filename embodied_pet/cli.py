@@ -15,7 +15,7 @@ import traceback
 from pathlib import Path
 from typing import Any, NoReturn
 
-from embodied_pet import __version__, interrupts, plugins
+from embodied_pet import __version__, interrupts, libraries, plugins
 from embodied_pet import config as config_mod
 from embodied_pet.bodies import registry
 from embodied_pet.bodies.kind import BodyKind
@@ -184,6 +184,18 @@ def parser() -> argparse.ArgumentParser:
     learn.add_argument("--out", type=Path, required=True, help="the folder to write")
     learn.add_argument("--quiet", action="store_true", help="no progress bar")
     _add_debug(learn)
+    adapt = sub.add_parser("adapt", help="add steps to a library's paths for the conflicts that "
+                                         "recur in its runs; write adapted.py and "
+                                         "adaptation.md")
+    adapt.add_argument("runs", nargs="+", type=Path, metavar="RUNS",
+                       help="run folders of one library, or folders that hold them")
+    adapt.add_argument("--library", help=LIBRARY_HELP.split(" (default")[0] + " to adapt "
+                                         "(default: the library the runs ran)")
+    adapt.add_argument("--pool", default=DEFAULT_POOL,
+                       help=f"where steps the library lacks come from (default {DEFAULT_POOL})")
+    adapt.add_argument("--out", type=Path, required=True, help="the folder to write")
+    adapt.add_argument("--quiet", action="store_true", help="no progress bar")
+    _add_debug(adapt)
     return p
 
 
@@ -364,6 +376,38 @@ def _learn(args: argparse.Namespace) -> int:
     print(f"learned library: {args.out / 'learned.py'} (and discovery.md, discovery.jsonl, "
           f"discovery.png); "
           f"embodied-pet explain --library {args.out / 'learned.py'}")
+    return 0
+
+
+def _adapt(args: argparse.Namespace) -> int:
+    from embodied_pet.learning import Memory, adaptation
+    from embodied_pet.learning.discovery import linked_steps, load_pool
+    from embodied_pet.runner.folder import RunFolder
+
+    config_mod.refuse_empty("--library", args.library)
+    config_mod.refuse_empty("--pool", args.pool)
+    pool = linked_steps(load_pool(args.pool))
+    bar = _Progress(args.quiet, "episode", "adapt")
+    try:
+        memory = Memory.from_folders(args.runs, progress=bar.at)
+    finally:
+        bar.close()
+    names = memory.libraries()
+    if len(names) > 1:
+        raise ConfigError(f"adapt: the runs ran {len(names)} libraries ({', '.join(names)}); "
+                          "adapt one library from its own runs")
+    name = libraries.canonical(args.library) if args.library else names[0]
+    recurring = adaptation.recurring_conflicts(memory)
+    additions = adaptation.repairs(config_mod.load_library(name), recurring, pool)
+    with RunFolder(args.out) as folder:
+        adaptation.write(name, args.pool, recurring, additions, folder)
+    print(f"{len(recurring)} recurring conflicts in {len(memory.episodes)} episodes")
+    for r in recurring:
+        print(f"  {r.describe()}")
+    for a in additions:
+        print(f"  {a.describe()}")
+    print(f"adapted library: {args.out / 'adapted.py'} (and adaptation.md)" if additions else
+          f"nothing to add: {args.out / 'adaptation.md'} lists the conflicts")
     return 0
 
 
@@ -551,7 +595,7 @@ def _command(argv: list[str]) -> int:
     args = parser().parse_args(argv)
     logging.getLogger("absl").setLevel(logging.ERROR)  # dm_control.mjcf's parser warnings
     commands = {"explain": _explain, "validate": _validate, "run": _run, "compare": _compare,
-                "mine": _mine, "learn": _learn}
+                "mine": _mine, "learn": _learn, "adapt": _adapt}
     return commands[args.command](args)
 
 

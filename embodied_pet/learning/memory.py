@@ -33,12 +33,15 @@ class Check:
         by: the step that checked it (the run's step or one below it).
         held: whether it held.
         tick: the agent tick of the check.
+        observed: what the source gave, as the trace has it (a number, a vector's [x, y], or
+            ``"S2 failed"`` for a child's run), as text.
     """
 
     condition: str
     by: str
     held: bool
     tick: int
+    observed: str = ""
 
 
 @dataclass(frozen=True)
@@ -214,7 +217,8 @@ def _read(e: dict[str, Any], open_runs: dict[str, _Open], episode: Episode) -> I
             run.maintain for under, run in open_runs.items() if path.startswith(under + "/"))
         open_runs[path] = _Open(e, maintain)
     elif kind == "anticipation":
-        check = Check(e["condition"], e["step"], _held(e), int(e["tick"]))
+        check = Check(e["condition"], e["step"], _held(e), int(e["tick"]),
+                      _text(e.get("observed")))
         path = e["path"]
         for under, run in open_runs.items():
             if path == under or path.startswith(under + "/"):
@@ -227,6 +231,14 @@ def _read(e: dict[str, Any], open_runs: dict[str, _Open], episode: Episode) -> I
         yield StepRun(str(episode.folder), episode.body, episode.seed, entered["process"],
                       entered["path"], entered["step"], e["goal"], int(entered["tick"]),
                       int(e["tick"]), ENDS[kind], ended.maintain, tuple(ended.checks))
+
+
+def _text(observed: Any) -> str:
+    """An observed value as one short text: ``0``, ``(1, -1)``, ``S2 failed``."""
+    if isinstance(observed, list):
+        return "(" + ", ".join(f"{v:g}" if isinstance(v, float) else str(v)
+                               for v in observed) + ")"
+    return f"{observed:g}" if isinstance(observed, float) else str(observed)
 
 
 def _held(event: dict[str, Any]) -> bool:
