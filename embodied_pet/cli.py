@@ -151,17 +151,16 @@ def parser() -> argparse.ArgumentParser:
     _add_validate_options(sub.add_parser(
         "validate", help="run a step library on many bodies, rooms and seeds; write metrics, "
                          "parity and a report; exit 1 if a criterion fails"))
+    _add_learning(sub)
+    return p
+
+
+def _add_learning(sub: Any) -> None:
+    """``mine``, ``learn`` and ``adapt``: the commands that learn from runs."""
     mine = sub.add_parser("mine", help="mine the anticipations that consistently precede each "
                                        "step's goal from run folders; write mine.md, mine.html "
                                        "and mine.csv")
-    mine.add_argument("runs", nargs="+", type=Path, metavar="RUNS",
-                      help="run folders, or folders that hold them (at any depth)")
-    mine.add_argument("--library", help=LIBRARY_HELP.split(" (default")[0] + " whose "
-                                        "declarations the runs are held against (default: the "
-                                        "library they ran)")
-    mine.add_argument("--out", type=Path, required=True, help="the folder to write")
-    mine.add_argument("--quiet", action="store_true", help="no progress bar")
-    _add_debug(mine)
+    _add_memory(mine, "whose declarations the runs are held against")
     learn = sub.add_parser("learn", help="discover a pool's process paths by exploring; write "
                                          "the learned library (learned.py) and its evidence")
     learn.add_argument("--pool", default=DEFAULT_POOL,
@@ -181,22 +180,28 @@ def parser() -> argparse.ArgumentParser:
     learn.add_argument("--seed", type=int, default=1000,
                        help="round r explores on seed + r (default 1000)")
     learn.add_argument("--workers", type=int, help="parallel episodes (default: the cores)")
-    learn.add_argument("--out", type=Path, required=True, help="the folder to write")
-    learn.add_argument("--quiet", action="store_true", help="no progress bar")
-    _add_debug(learn)
+    _add_output(learn)
     adapt = sub.add_parser("adapt", help="add steps to a library's paths for the conflicts that "
                                          "recur in its runs; write adapted.py and "
                                          "adaptation.md")
-    adapt.add_argument("runs", nargs="+", type=Path, metavar="RUNS",
-                       help="run folders of one library, or folders that hold them")
-    adapt.add_argument("--library", help=LIBRARY_HELP.split(" (default")[0] + " to adapt "
-                                         "(default: the library the runs ran)")
     adapt.add_argument("--pool", default=DEFAULT_POOL,
                        help=f"where steps the library lacks come from (default {DEFAULT_POOL})")
-    adapt.add_argument("--out", type=Path, required=True, help="the folder to write")
-    adapt.add_argument("--quiet", action="store_true", help="no progress bar")
-    _add_debug(adapt)
-    return p
+    _add_memory(adapt, "to adapt")
+
+
+def _add_memory(p: argparse.ArgumentParser, library_role: str) -> None:
+    """The run folders a command reads, the library it holds them against, its output."""
+    p.add_argument("runs", nargs="+", type=Path, metavar="RUNS",
+                   help="run folders of one library, or folders that hold them (at any depth)")
+    p.add_argument("--library", help=LIBRARY_HELP.split(" (default")[0] + f" {library_role} "
+                                     "(default: the library the runs ran)")
+    _add_output(p)
+
+
+def _add_output(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out", type=Path, required=True, help="the folder to write")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    _add_debug(p)
 
 
 def _add_compare_options(p: argparse.ArgumentParser) -> None:
@@ -320,23 +325,35 @@ def _explain(args: argparse.Namespace) -> int:
     return 0
 
 
-def _mine(args: argparse.Namespace) -> int:
-    from embodied_pet.learning import Memory, mine
-    from embodied_pet.learning import report as mine_report
-    from embodied_pet.runner.folder import RunFolder
+def _memory(args: argparse.Namespace, command: str) -> tuple[Any, str]:
+    """The memory of ``args.runs`` (a progress bar as it reads) and the library to hold it
+    against: ``--library`` (loaded first: a bad name fails before any reading), else the one
+    the runs ran; runs of several libraries are refused (one's declarations would hold
+    another's runs to the wrong steps)."""
+    from embodied_pet.learning import Memory
 
     config_mod.refuse_empty("--library", args.library)
-    chosen = config_mod.load_library(args.library) if args.library else None
-    bar = _Progress(args.quiet, "episode", "mine")
+    if args.library:
+        config_mod.load_library(args.library)
+    bar = _Progress(args.quiet, "episode", command)
     try:
         memory = Memory.from_folders(args.runs, progress=bar.at)
     finally:
         bar.close()
     names = memory.libraries()
-    if len(names) > 1:  # one library's declarations hold another's runs to the wrong steps
-        raise ConfigError(f"mine: the runs ran {len(names)} libraries ({', '.join(names)}); "
-                          "mine the runs of one library at a time")
-    mined = mine(memory, chosen or config_mod.load_library(names[0]))
+    if len(names) > 1:
+        raise ConfigError(f"{command}: the runs ran {len(names)} libraries "
+                          f"({', '.join(names)}); {command} the runs of one library at a time")
+    return memory, libraries.canonical(args.library) if args.library else names[0]
+
+
+def _mine(args: argparse.Namespace) -> int:
+    from embodied_pet.learning import mine
+    from embodied_pet.learning import report as mine_report
+    from embodied_pet.runner.folder import RunFolder
+
+    memory, name = _memory(args, "mine")
+    mined = mine(memory, config_mod.load_library(name))
     with RunFolder(args.out) as folder:
         mine_report.write(mined, folder)
     for line in mine_report.summary_lines(mined):
@@ -380,23 +397,13 @@ def _learn(args: argparse.Namespace) -> int:
 
 
 def _adapt(args: argparse.Namespace) -> int:
-    from embodied_pet.learning import Memory, adaptation
+    from embodied_pet.learning import adaptation
     from embodied_pet.learning.discovery import linked_steps, load_pool
     from embodied_pet.runner.folder import RunFolder
 
-    config_mod.refuse_empty("--library", args.library)
     config_mod.refuse_empty("--pool", args.pool)
     pool = linked_steps(load_pool(args.pool))
-    bar = _Progress(args.quiet, "episode", "adapt")
-    try:
-        memory = Memory.from_folders(args.runs, progress=bar.at)
-    finally:
-        bar.close()
-    names = memory.libraries()
-    if len(names) > 1:
-        raise ConfigError(f"adapt: the runs ran {len(names)} libraries ({', '.join(names)}); "
-                          "adapt one library from its own runs")
-    name = libraries.canonical(args.library) if args.library else names[0]
+    memory, name = _memory(args, "adapt")
     recurring = adaptation.recurring_conflicts(memory)
     additions = adaptation.repairs(config_mod.load_library(name), recurring, pool)
     with RunFolder(args.out) as folder:
