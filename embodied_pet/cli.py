@@ -1,6 +1,8 @@
 """The ``embodied-pet`` command: ``run`` an episode, ``compare`` two bodies side by side,
-``explain`` a step library's process paths, or ``validate`` a step library over bodies, rooms
-and seeds. With no arguments it prints this usage; options alone are ``run``'s."""
+``explain`` a step library's process paths, ``validate`` a step library over bodies, rooms
+and seeds, ``mine`` the anticipations in runs, ``learn`` a pool's process paths, or ``adapt`` a
+library to its recurring conflicts. With no arguments it prints this usage; options alone are
+``run``'s."""
 
 from __future__ import annotations
 
