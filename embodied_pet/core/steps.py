@@ -116,6 +116,19 @@ class Step:
         """
         return None
 
+    def with_children(self, children: Sequence[Step]) -> Step:
+        """A copy with other children: the same name, goal, anticipations, conflict limit and
+        description (how discovery links a pool's steps and adaptation adds one).
+
+        Raises:
+            TypeError: the step is a subclass (its own state is not the constructor's).
+        """
+        if type(self) is not Step:
+            raise TypeError(f"step {self.name} is a {type(self).__name__}; only a plain Step "
+                            "can be copied with other children")
+        return Step(self.name, self.goal, self.anticipations, children=children,
+                    max_conflicts=self.max_conflicts, description=self.description)
+
     def walk(self) -> Iterator[Step]:
         """This step and all its descendants, depth first."""
         yield self

@@ -153,16 +153,12 @@ def adapted_library(library_name: str, additions: Sequence[Sequence[str]],
         if step.name in built:
             return built[step.name]
         kids = [rebuild(c) for c in step.children] + extra.get(step.name, [])
-        if all(a is b for a, b in zip(kids, step.children, strict=False)) and \
-                len(kids) == len(step.children):
-            built[step.name] = step
-        elif type(step) is not Step:
-            raise ConfigError(f"adapted library: {step.name} is a {type(step).__name__}; a step "
-                              "can be added only under a plain Step")
-        else:
-            built[step.name] = Step(step.name, step.goal, step.anticipations, children=kids,
-                                    max_conflicts=step.max_conflicts,
-                                    description=step.description)
+        same = len(kids) == len(step.children) and all(
+            a is b for a, b in zip(kids, step.children, strict=True))
+        try:
+            built[step.name] = step if same else step.with_children(kids)
+        except TypeError as exc:
+            raise ConfigError(f"adapted library: {exc}; no step can be added under it") from None
         return built[step.name]
 
     processes = tuple(ProcessSpec(p.name, p.need, tuple(rebuild(s) for s in p.path),

@@ -124,15 +124,10 @@ def linked_steps(pool: StepPool) -> dict[str, Step]:
     def build(name: str) -> Step:
         if name not in built:
             step, kids = by_name[name], [build(c) for c in children[name]]
-            if not kids:
-                built[name] = step
-            elif type(step) is not Step:
-                raise ConfigError(f"pool {pool.name}: step {name} is a {type(step).__name__}; "
-                                  "discovery can give children only to plain Steps")
-            else:
-                built[name] = Step(name, step.goal, step.anticipations, children=kids,
-                                   max_conflicts=step.max_conflicts,
-                                   description=step.description)
+            try:
+                built[name] = step.with_children(kids) if kids else step
+            except TypeError as exc:
+                raise ConfigError(f"pool {pool.name}: {exc}; discovery cannot link it") from None
         return built[name]
 
     return {s.name: build(s.name) for s in pool.steps}

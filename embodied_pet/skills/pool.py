@@ -11,8 +11,7 @@ from embodied_pet.skills import pet
 
 def unlinked(step: Step) -> Step:
     """A copy of ``step`` without its children."""
-    return Step(step.name, step.goal, step.anticipations, max_conflicts=step.max_conflicts,
-                description=step.description)
+    return step.with_children(())
 
 
 POOL = StepPool(

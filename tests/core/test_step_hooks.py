@@ -356,3 +356,16 @@ def test_the_active_path_is_empty_without_a_process(body):
     assert ex.path() == ""
     ex.start_process("proc")
     assert ex.path() == "proc"
+
+
+def test_a_step_copied_with_other_children_keeps_the_rest_and_a_subclass_refuses() -> None:
+    from embodied_pet.skills import pet
+
+    copy = pet.S1.with_children(())
+    assert (copy.name, copy.goal, copy.anticipations, copy.max_conflicts, copy.description) == (
+        pet.S1.name, pet.S1.goal, pet.S1.anticipations, pet.S1.max_conflicts,
+        pet.S1.description)
+    assert copy.children == () and pet.S1.children == (pet.S2,)  # the original untouched
+    assert copy.with_children((pet.S2,)).child_for == {"p2": pet.S2}
+    with pytest.raises(TypeError, match="S3 is a MovementStep"):
+        pet.S3.with_children(())

@@ -3,13 +3,11 @@ but has no child to make it grow, so at rest the smell does not change and the c
 every tick (a recurring conflict: ``p2`` observed 0). ``embodied-pet adapt`` adds S2 back."""
 
 from embodied_pet.core.library import ProcessSpec, StepLibrary
-from embodied_pet.core.steps import Step
 from embodied_pet.skills import pet
 from embodied_pet.skills.pool import unlinked
 
 S1 = unlinked(pet.S1)
-S0 = Step("S0", pet.S0.goal, pet.S0.anticipations, children=(S1,),
-          max_conflicts=pet.S0.max_conflicts, description=pet.S0.description)
+S0 = pet.S0.with_children((S1,))
 
 LIBRARY = StepLibrary(
     name="unlinked-s1",
