@@ -220,9 +220,9 @@ def _evidence(body: str, step: Step, runs: list[StepRun], children: set[str]) ->
             else:
                 row.failed_checks += 1
                 row.failed_held += check.held
-        checked = {(c.condition, c.by) for c in run.checks}
-        for key, row in table.items():
-            if reached:
+        if reached:
+            checked = {(c.condition, c.by) for c in run.checks}
+            for key, row in table.items():
                 row.support += key in checked
                 if key in last:
                     row.leads.append(run.end - last[key])
