@@ -157,8 +157,16 @@ def _serve(conn: Connection, parents: Connection) -> None:
     drawn (its figures side by side) and answered."""
     own_signals({signal.SIGTERM: _terminated})
     parents.close()  # the parent's end: when the parent ends, recv sees the end of the pipe
-    with contextlib.suppress(Exception):  # a failing import is reported by draw's own
-        import embodied_pet.runner.figures  # noqa: F401
+    # The parent's SIGTERM waits for the import: one that cuts a compiled module's start short
+    # comes back as an ImportError (pybind11 turns any error there into one), and matplotlib
+    # would warn of it on the terminal ("Unable to import Axes3D"); after the import it ends
+    # this process at once.
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGTERM})
+    try:
+        with contextlib.suppress(Exception):  # a failing import is reported by draw's own
+            import embodied_pet.runner.figures  # noqa: F401
+    finally:
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})
     try:
         job = conn.recv()
     except (EOFError, OSError):

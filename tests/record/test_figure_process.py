@@ -114,3 +114,31 @@ def test_with_another_thread_running_the_figures_are_drawn_here(tmp_path):
         stop.set()
         other.join()
     assert (tmp_path / "fig4.png").stat().st_size > 0 and (tmp_path / "fig5.png").stat().st_size > 0
+
+
+_CLOSED_EARLY = r"""
+import json, sys, time
+from embodied_pet.runner.figure_process import FigureProcess
+
+codes = []
+for i in range(8):  # closed at moments spread over the child's import of matplotlib
+    figures = FigureProcess()
+    time.sleep(0.06 * i)
+    proc = figures._proc
+    proc.close = lambda: None  # keep its exit code readable after close()
+    figures.close()
+    codes.append(proc.exitcode)
+print(json.dumps(codes))
+"""
+
+
+def test_a_child_closed_while_it_imports_ends_by_the_signal_and_writes_nothing():
+    """The parent's SIGTERM waits for the import (cut short inside a compiled module's start, it
+    came back as an ImportError and matplotlib warned on the terminal), then ends the child."""
+    res = subprocess.run([sys.executable, "-c", _CLOSED_EARLY], capture_output=True, text=True,
+                         check=False, timeout=120)
+    assert res.returncode == 0 and res.stderr == "", res.stderr
+    codes = json.loads(res.stdout)
+    # ended by the signal (143), or, one closed before it took the signals over, by the end of
+    # the pipe (0); never killed for not answering
+    assert set(codes) <= {0, 143} and codes.count(143) >= 6, codes
