@@ -238,6 +238,9 @@ def _add_validate_options(p: argparse.ArgumentParser) -> None:
                                                  "body and room (see the README)")
     p.add_argument("--videos", default="none",
                    help="worst: also render the worst episode of each body (default none)")
+    p.add_argument("--keep-runs", action="store_true",
+                   help="also write each episode's run folder (episode.csv, trace.jsonl, "
+                        "config.json) to OUT/runs/, for 'embodied-pet mine' and 'adapt'")
     p.add_argument("--parity-margin", type=float, default=0.1,
                    help="flag a step where a body's success or reach rate is more than this "
                         "below the best body's (default 0.1)")
@@ -467,7 +470,7 @@ def _validate(args: argparse.Namespace) -> int:
                           backend=args.backend, ray_address=args.ray_address,
                           criteria=args.criteria, videos=args.videos, out=args.out,
                           config=args.config, parity_margin=args.parity_margin,
-                          parity=args.parity,
+                          parity=args.parity, keep_runs=args.keep_runs,
                           progress=bar.at)
     finally:
         bar.close()

@@ -14,9 +14,13 @@
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import itertools
 import math
+import os
 import re
+import shutil
+import tempfile
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
@@ -155,7 +159,7 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DE
              ray_address: str | None = None,
              criteria: str | Path | Sequence[Criterion] | None = None, videos: str = "none",
              out: str | Path | None = None, config: str | Path | dict[str, Any] | None = None,
-             parity_margin: float = 0.1, parity: str = "report",
+             parity_margin: float = 0.1, parity: str = "report", keep_runs: bool = False,
              progress: Callable[[int, int], None] | None = None) -> Report:
     """Run the library on every (body, room, seed) headless and report how its steps fare.
 
@@ -177,6 +181,9 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DE
         parity_margin: see :attr:`Report.parity_margin`.
         parity: ``report`` (a parity gap is flagged in the report) or ``fail`` (it fails the
             sweep too, as a broken criterion does).
+        keep_runs: also write each episode's run folder to ``out/runs/<body>-<room>-seed<S>``
+            (the memory ``embodied-pet mine`` and ``adapt`` read; needs ``out``, and workers
+            that write to this machine's disk: not a Ray cluster at ``ray_address``).
         progress: called with (episodes done, episodes in all) as each episode finishes.
 
     Raises:
@@ -190,6 +197,10 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DE
     kinds = _check_sweep(bodies, rooms, seeds, ticks)
     seeds = list(dict.fromkeys(seeds))  # each episode once, as rooms are
     bodies = list(dict.fromkeys(registry.canonical(b) for b in bodies))
+    if keep_runs and (out is None or ray_address):
+        raise ConfigError("--keep-runs writes the run folders into --out on this machine: give "
+                          "--out" + (", and no --ray-address (a cluster's workers write to "
+                                     "their own disks)" if ray_address else ""))
     check_backend(backend, ray_address)
     if videos not in VIDEO_CHOICES:
         raise ConfigError(f"--videos must be one of {list(VIDEO_CHOICES)}, got {videos!r}")
@@ -212,6 +223,29 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DE
         chosen = load_criteria(criteria, list(room_names), room_names)
     else:
         chosen = tuple(criteria)
+    kept = _kept_runs(Path(out)) if keep_runs and out is not None else None
+    try:
+        if kept is not None:
+            jobs = [dataclasses.replace(j, keep=str(kept / j.name)) for j in jobs]
+        return _sweep(library, base, jobs, chosen, workers, backend, ray_address, videos, out,
+                      parity_margin, parity, progress, kept)
+    finally:
+        if kept is not None:
+            shutil.rmtree(kept, ignore_errors=True)  # moved into the sweep's folder, or failed
+
+
+def _kept_runs(out: Path) -> Path:
+    """A scratch folder beside ``out`` for the episodes' run folders (moved into the sweep's
+    folder as ``runs/`` when it is written: nothing half-written reaches ``out``)."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    return Path(tempfile.mkdtemp(prefix=f".{out.name}.runs-", dir=out.parent))
+
+
+def _sweep(library: str, base: dict[str, Any], jobs: list[Job], chosen: tuple[Criterion, ...],
+           workers: int | None, backend: str, ray_address: str | None, videos: str,
+           out: str | Path | None, parity_margin: float, parity: str,
+           progress: Callable[[int, int], None] | None, kept: Path | None) -> Report:
+    """The sweep of :func:`validate` once its input is checked: the episodes, the report."""
     pool = (Workers(min(workers or default_workers(), len(jobs)), _probes(jobs))
             if backend == "process" else None)  # the workers start while this process goes on
     with pool or contextlib.nullcontext():
@@ -238,6 +272,8 @@ def validate(library: str = DEFAULT_LIBRARY, bodies: Sequence[str] = registry.DE
 
                 report.videos = render_worst(report, folder)
             report.write(folder)
+            if kept is not None:
+                os.replace(kept, folder.file("runs"))
     return report
 
 

@@ -14,6 +14,7 @@ import time
 import traceback
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from embodied_pet import config, metrics, plugins
@@ -37,6 +38,9 @@ class Job:
         index: position in the sweep (results are ordered by it, whatever finishes first).
         body, room, seed: what the episode is (``body``: the body's name).
         config: the episode's validated configuration (recording off).
+        keep: a run folder to write the episode to (``validate --keep-runs``: its
+            episode.csv, trace.jsonl and config.json, for ``embodied-pet mine``); None: the
+            episode stays in memory.
     """
 
     index: int
@@ -44,6 +48,7 @@ class Job:
     room: str
     seed: int
     config: dict[str, Any]
+    keep: str | None = None
 
     @property
     def name(self) -> str:
@@ -102,9 +107,17 @@ def run_job(job: Job) -> dict[str, Any]:
 
     start = time.perf_counter()
     try:
-        ep = runner.simulate(job.config)
-        rows = metrics.read_rows(ep.table.to_csv())
-        events = json.loads(json.dumps(ep.trace.events))  # what trace.jsonl holds
+        if job.keep is None:
+            ep = runner.simulate(job.config)
+            rows = metrics.read_rows(ep.table.to_csv())
+            events = json.loads(json.dumps(ep.trace.events))  # what trace.jsonl holds
+        else:  # the run folder's streamed files are the same rows and events
+            folder = Path(job.keep)
+            ep = runner.run({**job.config, "record": {**job.config["record"], "figures": False}},
+                            folder)
+            rows = metrics.read_rows((folder / "episode.csv").read_text())
+            events = [json.loads(line) for line in
+                      (folder / "trace.jsonl").read_text().splitlines()]
         return {"index": job.index, "episode": _episode_row(ep, rows, events),
                 "steps": metrics.step_metrics(events),
                 "anticipations": metrics.anticipation_metrics(events),

@@ -316,3 +316,30 @@ def test_a_probe_that_kills_its_worker_leaves_the_other_bodies_probed(tmp_path):
     assert "criteria name metrics ['play.efficiensy'], which grid episodes do not have" in \
         one_line(res)
     assert not (tmp_path / "v").exists()
+
+
+def test_kept_runs_are_the_sweeps_episodes_and_memory_for_mining(sweep, tmp_path):
+    """--keep-runs writes each episode's run folder into OUT/runs/ and changes no CSV."""
+    _, out = sweep
+    kept = tmp_path / "kept"
+    validate(bodies=("grid", "mujoco"), seeds=range(2), ticks=300, workers=2, out=kept,
+             keep_runs=True)
+    for name in CSVS:
+        assert (kept / name).read_bytes() == (out / name).read_bytes(), name
+    runs = sorted(p.name for p in (kept / "runs").iterdir())
+    assert runs == ["grid-open-seed0", "grid-open-seed1", "mujoco-default-seed0",
+                    "mujoco-default-seed1"]
+    assert {"episode.csv", "trace.jsonl", "config.json"} <= {
+        p.name for p in (kept / "runs" / runs[0]).iterdir()}
+    assert [p.name for p in tmp_path.iterdir()] == ["kept"]  # no scratch folder beside it
+    res = cli("mine", str(kept / "runs"), "--out", str(tmp_path / "mined"))
+    assert res.returncode == 0 and "grid (2 episodes)" in res.stdout, res.stderr
+
+
+def test_keep_runs_needs_a_folder_on_this_machine(tmp_path):
+    with pytest.raises(config.ConfigError, match="--keep-runs writes the run folders into --out"):
+        validate(bodies=("grid",), seeds=[0], ticks=10, keep_runs=True)
+    with pytest.raises(config.ConfigError, match="no --ray-address"):
+        validate(bodies=("grid",), seeds=[0], ticks=10, keep_runs=True, out=tmp_path / "o",
+                 backend="ray", ray_address="127.0.0.1:1")
+    assert list(tmp_path.iterdir()) == []
