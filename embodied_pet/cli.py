@@ -342,7 +342,7 @@ def _memory(args: argparse.Namespace, command: str) -> tuple[Any, str]:
         config_mod.load_library(args.library)
     bar = _Progress(args.quiet, "episode", command)
     try:
-        memory = Memory.from_folders(args.runs, progress=bar.at)
+        memory = Memory.from_folders(args.runs, progress=bar.at, command=command)
     finally:
         bar.close()
     names = memory.libraries()
@@ -411,8 +411,9 @@ def _adapt(args: argparse.Namespace) -> int:
     memory, name = _memory(args, "adapt")
     recurring = adaptation.recurring_conflicts(memory)
     additions = adaptation.repairs(config_mod.load_library(name), recurring, pool)
-    with RunFolder(args.out) as folder:
-        adaptation.write(name, args.pool, recurring, additions, folder)
+    with RunFolder(args.out) as folder:  # the pool's name as it loads from anywhere
+        adaptation.write(name, plugins.canonical(args.pool, "POOL"), recurring, additions,
+                         folder)
     print(f"{len(recurring)} recurring conflicts in {len(memory.episodes)} episodes")
     for r in recurring:
         print(f"  {r.describe()}")

@@ -12,6 +12,11 @@ child, so the anticipation is reached by acting instead of broken by waiting (a 
 expects the food smell to grow, with no child to make it grow, breaks on every tick at rest).
 The adapted library is a module that rebuilds the same steps (:func:`adapted_library`): the
 knowledge is kept across episodes.
+
+Unlike mining, maintenance runs count: a conflict that recurs while the goal is held recurs all
+the same. Outcomes are grouped by their exact text, so a check on a continuous reading (an
+Amplitude) rarely breaks ten times with one outcome: recurring conflicts are on discrete
+outcomes (Change, Result, a child's ``failed``).
 """
 
 from __future__ import annotations
@@ -25,7 +30,7 @@ from embodied_pet.core.conditions import ASSIGNED
 from embodied_pet.core.library import ProcessSpec, StepLibrary
 from embodied_pet.core.steps import Step
 from embodied_pet.errors import ConfigError
-from embodied_pet.learning.discovery import linked_steps, load_pool
+from embodied_pet.learning.discovery import closure, linked_steps, load_pool
 from embodied_pet.learning.memory import Memory
 from embodied_pet.learning.mining import library_steps
 from embodied_pet.libraries import load_library
@@ -97,69 +102,97 @@ def recurring_conflicts(memory: Memory, min_count: int = MIN_COUNT,
 def repairs(library: StepLibrary, recurring: Sequence[Recurring],
             pool_steps: dict[str, Step] | None = None) -> list[Addition]:
     """The additions that resolve ``recurring`` conflicts: for each, a step whose goal realises
-    the broken condition, under a step with no child for its source (one addition per
-    (step, source); none that would make a cycle)."""
+    the broken condition (the library's, else the pool's), under a step with no child for its
+    source. One addition per (step, source); none that would close a cycle, counting the
+    additions before it; none under a step that it or a step above it cannot be rebuilt
+    (a subclass such as the movement step)."""
     steps = {s.name: s for s in library_steps(library)}
+    above = _parents(library)
+    graph = {name: {c.name for c in s.children} for name, s in steps.items()}
     out: list[Addition] = []
+    done: set[tuple[str, str]] = set()
     for conflict in recurring:
         step = steps.get(conflict.step)
         if step is None:
             continue
         anticipation = next((a for a in step.anticipations
                              if a.describe() == conflict.condition), None)
-        if anticipation is None or anticipation.source in step.child_for:
-            continue  # a child realises it already: the conflict is that child's failing
-        if any(a.parent == step.name and _goal_source(a.child, steps, pool_steps)
-               == anticipation.source for a in out):
-            continue
-        for origin, pool in (("library", steps), ("pool", pool_steps or {})):
-            child = next((s for s in pool.values() if s.name != step.name
-                          and s.goal.source == anticipation.source
-                          and (s.goal.expected is ASSIGNED
-                               or s.goal.expected == anticipation.expected)
-                          and step.name not in {d.name for d in s.walk()}), None)
+        if (anticipation is None or anticipation.source in step.child_for
+                or (step.name, anticipation.source) in done
+                or not all(type(steps[n]) is Step for n in _lineage(step.name, above))):
+            continue  # a child realises it already (the conflict is that child's failing)
+        for origin, source in (("library", steps), ("pool", pool_steps or {})):
+            child = next((c for c in source.values() if c.name != step.name
+                          and c.goal.source == anticipation.source
+                          and (c.goal.expected is ASSIGNED
+                               or c.goal.expected == anticipation.expected)
+                          and not _reaches(c, step.name, graph)), None)
             if child is not None:
                 out.append(Addition(step.name, child.name, conflict, origin))
+                done.add((step.name, anticipation.source))
+                graph.setdefault(step.name, set()).add(child.name)
                 break
     return out
 
 
-def _goal_source(name: str, steps: dict[str, Step],
-                      pool_steps: dict[str, Step] | None) -> str:
-    step = steps.get(name) or (pool_steps or {}).get(name)
-    return step.goal.source if step is not None else ""
+def _parents(library: StepLibrary) -> dict[str, set[str]]:
+    """Each step's parents in the library's paths."""
+    out: dict[str, set[str]] = {}
+    for s in library_steps(library):
+        for c in s.children:
+            out.setdefault(c.name, set()).add(s.name)
+    return out
+
+
+def _lineage(name: str, parents: dict[str, set[str]]) -> set[str]:
+    """The step and every step above it."""
+    return closure([name], parents)
+
+
+def _reaches(child: Step, target: str, graph: dict[str, set[str]]) -> bool:
+    """Whether ``target`` is ``child`` or below it, in its own tree or through additions."""
+    return target in closure([d.name for d in child.walk()], graph)
 
 
 def adapted_library(library_name: str, additions: Sequence[Sequence[str]],
                     pool_name: str | None = None, name: str = "") -> StepLibrary:
-    """``library_name``'s library with each ``(parent, child)`` added: the child is the
-    library's step of that name, else the pool's (linked); the steps above the parent are
-    rebuilt, the others are the library's own objects. What an adapted module calls."""
+    """``library_name``'s library with each ``(parent, child, source)`` added: the child is the
+    library's step of that name (source ``library``) or the pool's, linked (``pool``); the
+    steps above the parent are rebuilt, the others are the library's own objects. What an
+    adapted module calls."""
     library = load_library(library_name)
     own = {s.name: s for s in library_steps(library)}
     pool = linked_steps(load_pool(pool_name)) if pool_name else {}
     extra: dict[str, list[Step]] = {}
-    for parent, child in additions:
-        found = own.get(child) or pool.get(child)
-        if parent not in own or found is None:
-            raise ConfigError(f"adapted library: cannot add {child!r} under {parent!r}: "
-                              f"{parent!r} is not a step of {library.name}"
-                              if parent not in own else
-                              f"adapted library: no step {child!r} in {library.name} or the pool")
+    for parent, child, source in additions:
+        found = (own if source == "library" else pool if source == "pool" else {}).get(child)
+        if parent not in own:
+            raise ConfigError(f"adapted library: cannot add {child!r} under {parent!r}, which is "
+                              f"not a step of {library.name}; its steps: {sorted(own)}")
+        if found is None:
+            raise ConfigError(f"adapted library: no step {child!r} in the {source} "
+                              f"({library.name if source == 'library' else pool_name}); "
+                              "the source must be 'library' or 'pool'")
         extra.setdefault(parent, []).append(found)
-    built: dict[str, Step] = {}
+    built: dict[int, Step] = {}
+    under_way: set[int] = set()
 
     def rebuild(step: Step) -> Step:
-        if step.name in built:
-            return built[step.name]
-        kids = [rebuild(c) for c in step.children] + extra.get(step.name, [])
-        same = len(kids) == len(step.children) and all(
-            a is b for a, b in zip(kids, step.children, strict=True))
+        if id(step) in built:
+            return built[id(step)]
+        if id(step) in under_way:
+            raise ConfigError(f"adapted library: adding under {step.name} closes a cycle")
+        under_way.add(id(step))
+        added = extra.get(step.name, []) if own.get(step.name) is step else []
+        kids = [rebuild(c) for c in (*step.children, *added)]
+        same = not added and all(a is b for a, b in zip(kids, step.children, strict=True))
         try:
-            built[step.name] = step if same else step.with_children(kids)
-        except TypeError as exc:
-            raise ConfigError(f"adapted library: {exc}; no step can be added under it") from None
-        return built[step.name]
+            built[id(step)] = step if same else step.with_children(kids)
+        except (TypeError, ValueError) as exc:
+            raise ConfigError(f"adapted library: cannot rebuild {step.name} with its new "
+                              f"children: {exc}") from None
+        under_way.discard(id(step))
+        return built[id(step)]
 
     processes = tuple(ProcessSpec(p.name, p.need, tuple(rebuild(s) for s in p.path),
                                   p.activity, p.served_by) for p in library.processes)
@@ -176,23 +209,24 @@ def adapted_module(library_name: str, pool_name: str | None, additions: Sequence
             "recurring conflicts:")
     lines = [head, ""]
     lines += [a.describe() for a in additions] or ["(no addition)"]
-    pairs = [(a.parent, a.child) for a in additions]
+    triples = [(a.parent, a.child, a.source) for a in additions]
+    pool = pool_name if any(a.source == "pool" for a in additions) else None
     doc = "\n".join(lines)
     return (f'"""{doc}\n"""\n\nfrom embodied_pet.learning.adaptation import adapted_library\n\n'
-            f"LIBRARY = adapted_library({library_name!r}, {pairs!r}, pool_name={pool_name!r})\n")
+            f"LIBRARY = adapted_library({library_name!r}, {triples!r}, pool_name={pool!r})\n")
 
 
 def markdown(library_name: str, recurring: Sequence[Recurring],
              additions: Sequence[Addition]) -> str:
     """``adaptation.md``: every recurring conflict, and what was added for it."""
-    fixed = {(a.because.step, a.because.condition, a.because.observed): a for a in additions}
+    fixed = {(a.because.step, a.because.condition): a for a in additions}  # any outcome
     rule = (f"A conflict recurs at {MIN_COUNT} broken checks with one outcome, at least "
             f"{MIN_SHARE:.0%} of the condition's checks at the step.")
     out = [f"# Recurring conflicts of {library_name}", "", rule, "",
            "| body | step | condition | observed | broke / checks | episodes | added |",
            "|---|---|---|---|---|---|---|"]
     for r in recurring:
-        a = fixed.get((r.step, r.condition, r.observed))
+        a = fixed.get((r.step, r.condition))
         out.append(f"| {r.body} | {r.step} | {r.condition} | {r.observed} | {r.count} / "
                    f"{r.checks} | {r.episodes} | {f'{a.child} under {a.parent}' if a else '-'} |")
     if not recurring:

@@ -31,7 +31,7 @@ import math
 import shutil
 import statistics
 import tempfile
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -79,21 +79,24 @@ def load_pool(name: str) -> StepPool:
     return plugins.load(name, "pool", StepPool, "POOL")
 
 
+def closure(starts: Iterable[str], edges: Mapping[str, Iterable[str]]) -> set[str]:
+    """``starts`` and every name reachable from them along ``edges``."""
+    todo, seen = list(starts), set()
+    while todo:
+        name = todo.pop()
+        if name not in seen:
+            seen.add(name)
+            todo.extend(edges.get(name, ()))
+    return seen
+
+
 def links(pool: StepPool) -> dict[str, tuple[str, ...]]:
     """Parent step -> its children, by goal source (in pool order; a cycle's closing link out)."""
     goal_of = {s.name: s.goal.source for s in pool.steps}
     out: dict[str, list[str]] = {s.name: [] for s in pool.steps}
 
     def reaches(start: str, target: str) -> bool:
-        todo, seen = [start], set()
-        while todo:
-            name = todo.pop()
-            if name == target:
-                return True
-            if name not in seen:
-                seen.add(name)
-                todo.extend(out[name])
-        return False
+        return target in closure([start], out)
 
     def realises(child: Step, anticipation: Condition) -> bool:
         """The executor runs ``child`` for ``anticipation``: same source, and the child's goal

@@ -97,21 +97,28 @@ class Memory:
 
     @classmethod
     def from_folders(cls, paths: Iterable[str | Path],
-                     progress: Callable[[int, int], None] | None = None) -> Memory:
+                     progress: Callable[[int, int], None] | None = None,
+                     command: str = "mine") -> Memory:
         """The memory of every run folder among ``paths`` (a run folder, or a folder holding
-        run folders at any depth); ``progress(done, total)`` after each episode read.
+        run folders at any depth); ``progress(done, total)`` after each episode read;
+        ``command`` begins its error messages.
 
         Raises:
             ConfigError: a path that does not exist or holds no run folder; a trace or
                 configuration that cannot be read (naming the file and the line).
         """
-        folders = sorted({f for p in paths for f in _run_folders(Path(p))})
-        episodes = [_episode(f) for f in folders]
-        runs: list[StepRun] = []
-        for done, episode in enumerate(episodes, 1):
-            runs.extend(_step_runs(episode))
-            if progress is not None:
-                progress(done, len(episodes))
+        try:
+            folders = sorted({f for p in paths for f in _run_folders(Path(p))})
+            episodes = [_episode(f) for f in folders]
+            runs: list[StepRun] = []
+            for done, episode in enumerate(episodes, 1):
+                runs.extend(_step_runs(episode))
+                if progress is not None:
+                    progress(done, len(episodes))
+        except ConfigError as exc:  # the messages say "mine:"; the command is the caller's
+            if command == "mine":
+                raise
+            raise ConfigError(f"{command}:{str(exc).removeprefix('mine:')}") from None
         return cls(episodes, runs)
 
     def bodies(self) -> list[str]:

@@ -117,28 +117,44 @@ def test_with_another_thread_running_the_figures_are_drawn_here(tmp_path):
 
 
 _CLOSED_EARLY = r"""
-import json, sys, time
+import importlib.abc, importlib.util, json, sys, time
 from embodied_pet.runner.figure_process import FigureProcess
 
-codes = []
-for i in range(8):  # closed at moments spread over the child's import of matplotlib
-    figures = FigureProcess()
-    time.sleep(0.06 * i)
-    proc = figures._proc
-    proc.close = lambda: None  # keep its exit code readable after close()
-    figures.close()
-    codes.append(proc.exitcode)
-print(json.dumps(codes))
+
+class SlowFigures(importlib.abc.MetaPathFinder, importlib.abc.Loader):
+    # embodied_pet.runner.figures as a compiled module's start would meet a signal: any
+    # exception in it comes back as an ImportError (as pybind11 makes it), and matplotlib warns
+    def find_spec(self, name, path, target=None):
+        if name == "embodied_pet.runner.figures":
+            return importlib.util.spec_from_loader(name, self)
+        return None
+
+    def create_module(self, spec):
+        return None
+
+    def exec_module(self, module):
+        try:
+            time.sleep(0.6)
+        except BaseException as exc:
+            print(f"the import was cut short by {type(exc).__name__}", file=sys.stderr)
+            raise ImportError("initialization failed") from exc
+
+
+sys.meta_path.insert(0, SlowFigures())
+figures = FigureProcess()
+time.sleep(0.25)  # the child is in its import
+proc = figures._proc
+proc.close = lambda: None  # keep its exit code readable after close()
+figures.close()
+print(json.dumps(proc.exitcode))
 """
 
 
-def test_a_child_closed_while_it_imports_ends_by_the_signal_and_writes_nothing():
-    """The parent's SIGTERM waits for the import (cut short inside a compiled module's start, it
-    came back as an ImportError and matplotlib warned on the terminal), then ends the child."""
+def test_a_child_closed_while_it_imports_ends_by_the_signal_after_the_import():
+    """The parent's SIGTERM waits for the child's import (an exception inside a compiled
+    module's start comes back as an ImportError, and matplotlib warned of it on the terminal),
+    then ends the child: its code is SIGTERM's, and it wrote nothing."""
     res = subprocess.run([sys.executable, "-c", _CLOSED_EARLY], capture_output=True, text=True,
                          check=False, timeout=120)
     assert res.returncode == 0 and res.stderr == "", res.stderr
-    codes = json.loads(res.stdout)
-    # ended by the signal (143), or, one closed before it took the signals over, by the end of
-    # the pipe (0); never killed for not answering
-    assert set(codes) <= {0, 143} and codes.count(143) >= 6, codes
+    assert json.loads(res.stdout) == 143
