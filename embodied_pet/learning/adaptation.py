@@ -26,11 +26,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from embodied_pet.core.conditions import ASSIGNED
 from embodied_pet.core.library import ProcessSpec, StepLibrary
 from embodied_pet.core.steps import Step
 from embodied_pet.errors import ConfigError
-from embodied_pet.learning.discovery import closure, linked_steps, load_pool
+from embodied_pet.learning.discovery import closure, linked_steps, load_pool, realises
 from embodied_pet.learning.memory import Memory
 from embodied_pet.learning.mining import library_steps
 from embodied_pet.libraries import load_library
@@ -123,9 +122,7 @@ def repairs(library: StepLibrary, recurring: Sequence[Recurring],
             continue  # a child realises it already (the conflict is that child's failing)
         for origin, source in (("library", steps), ("pool", pool_steps or {})):
             child = next((c for c in source.values() if c.name != step.name
-                          and c.goal.source == anticipation.source
-                          and (c.goal.expected is ASSIGNED
-                               or c.goal.expected == anticipation.expected)
+                          and realises(c, anticipation)
                           and not _reaches(c, step.name, graph)), None)
             if child is not None:
                 out.append(Addition(step.name, child.name, conflict, origin))

@@ -90,6 +90,15 @@ def closure(starts: Iterable[str], edges: Mapping[str, Iterable[str]]) -> set[st
     return seen
 
 
+def realises(child: Step, anticipation: Condition) -> bool:
+    """The executor can run ``child`` for ``anticipation``: the same source, and the child's
+    goal is assigned from it or is the very value it expects (S2's p2 is 1 cannot realise an
+    anticipation that the smell falls)."""
+    goal = child.goal
+    return goal.source == anticipation.source and (
+        goal.expected is ASSIGNED or goal.expected == anticipation.expected)
+
+
 def links(pool: StepPool) -> dict[str, tuple[str, ...]]:
     """Parent step -> its children, by goal source (in pool order; a cycle's closing link out)."""
     goal_of = {s.name: s.goal.source for s in pool.steps}
@@ -97,14 +106,6 @@ def links(pool: StepPool) -> dict[str, tuple[str, ...]]:
 
     def reaches(start: str, target: str) -> bool:
         return target in closure([start], out)
-
-    def realises(child: Step, anticipation: Condition) -> bool:
-        """The executor runs ``child`` for ``anticipation``: same source, and the child's goal
-        is assigned from it or is the very value it expects (S2's p2 is 1 cannot realise an
-        anticipation that the smell falls)."""
-        goal = child.goal
-        return goal.source == anticipation.source and (
-            goal.expected is ASSIGNED or goal.expected == anticipation.expected)
 
     for step in pool.steps:
         for anticipation in step.anticipations:
