@@ -342,7 +342,9 @@ def _memory(args: argparse.Namespace, command: str) -> tuple[Any, str]:
         config_mod.load_library(args.library)
     bar = _Progress(args.quiet, "episode", command)
     try:
-        memory = Memory.from_folders(args.runs, progress=bar.at, command=command)
+        memory = Memory.from_folders(args.runs, progress=bar.at)
+    except ConfigError as exc:  # a run folder that cannot be read: the command says it
+        raise ConfigError(f"{command}: {exc}") from None
     finally:
         bar.close()
     names = memory.libraries()

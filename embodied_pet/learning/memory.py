@@ -97,28 +97,21 @@ class Memory:
 
     @classmethod
     def from_folders(cls, paths: Iterable[str | Path],
-                     progress: Callable[[int, int], None] | None = None,
-                     command: str = "mine") -> Memory:
+                     progress: Callable[[int, int], None] | None = None) -> Memory:
         """The memory of every run folder among ``paths`` (a run folder, or a folder holding
-        run folders at any depth); ``progress(done, total)`` after each episode read;
-        ``command`` begins its error messages.
+        run folders at any depth); ``progress(done, total)`` after each episode read.
 
         Raises:
             ConfigError: a path that does not exist or holds no run folder; a trace or
                 configuration that cannot be read (naming the file and the line).
         """
-        try:
-            folders = sorted({f for p in paths for f in _run_folders(Path(p))})
-            episodes = [_episode(f) for f in folders]
-            runs: list[StepRun] = []
-            for done, episode in enumerate(episodes, 1):
-                runs.extend(_step_runs(episode))
-                if progress is not None:
-                    progress(done, len(episodes))
-        except ConfigError as exc:  # the messages say "mine:"; the command is the caller's
-            if command == "mine":
-                raise
-            raise ConfigError(f"{command}:{str(exc).removeprefix('mine:')}") from None
+        folders = sorted({f for p in paths for f in _run_folders(Path(p))})
+        episodes = [_episode(f) for f in folders]
+        runs: list[StepRun] = []
+        for done, episode in enumerate(episodes, 1):
+            runs.extend(_step_runs(episode))
+            if progress is not None:
+                progress(done, len(episodes))
         return cls(episodes, runs)
 
     def bodies(self) -> list[str]:
@@ -132,14 +125,14 @@ class Memory:
 
 def _run_folders(path: Path) -> Iterator[Path]:
     if not path.exists():
-        raise ConfigError(f"mine: {str(path)!r} does not exist; give run folders (each with "
+        raise ConfigError(f"{str(path)!r} does not exist; give run folders (each with "
                           f"{TRACE} and {CONFIG}) or folders that hold them")
     if (path / TRACE).is_file():
         yield path.resolve()
         return
     found = sorted(t.parent.resolve() for t in path.rglob(TRACE)) if path.is_dir() else []
     if not found:
-        raise ConfigError(f"mine: {str(path)!r} holds no run folder (a folder with {TRACE} "
+        raise ConfigError(f"{str(path)!r} holds no run folder (a folder with {TRACE} "
                           "and config.json, as 'embodied-pet run' writes)")
     yield from found
 
@@ -151,14 +144,14 @@ def _episode(folder: Path) -> Episode:
         episode = Episode(folder, str(cfg["body"]), int(config["seed"]), str(cfg["library"]))
         trace = cfg.get("trace", "full")
     except KeyError as exc:
-        raise ConfigError(f"mine: {str(folder / CONFIG)!r} is not a run's configuration "
+        raise ConfigError(f"{str(folder / CONFIG)!r} is not a run's configuration "
                           f"(it has no {exc}); give folders that 'embodied-pet run' wrote") \
             from None
     except (TypeError, ValueError) as exc:
-        raise ConfigError(f"mine: {str(folder / CONFIG)!r} is not a run's configuration "
+        raise ConfigError(f"{str(folder / CONFIG)!r} is not a run's configuration "
                           f"({exc}); give folders that 'embodied-pet run' wrote") from None
     if trace != "full":
-        raise ConfigError(f"mine: {str(folder)!r} was run with --trace {trace}, which leaves out "
+        raise ConfigError(f"{str(folder)!r} was run with --trace {trace}, which leaves out "
                           "the step entries and anticipation checks mining reads; run it again "
                           "with --trace full (the default)")
     return episode
@@ -168,9 +161,9 @@ def _json(path: Path) -> Any:
     try:
         return json.loads(path.read_text())
     except OSError as exc:
-        raise ConfigError(f"mine: cannot read {str(path)!r}: {exc.strerror}") from None
+        raise ConfigError(f"cannot read {str(path)!r}: {exc.strerror}") from None
     except ValueError as exc:
-        raise ConfigError(f"mine: {str(path)!r} is not JSON ({exc})") from None
+        raise ConfigError(f"{str(path)!r} is not JSON ({exc})") from None
 
 
 def _events(path: Path) -> Iterator[tuple[int, dict[str, Any]]]:
@@ -185,11 +178,11 @@ def _events(path: Path) -> Iterator[tuple[int, dict[str, Any]]]:
                     raise ConfigError(_not_an_event(path, number, "not a JSON object"))
                 yield number, event
     except OSError as exc:
-        raise ConfigError(f"mine: cannot read {str(path)!r}: {exc.strerror}") from None
+        raise ConfigError(f"cannot read {str(path)!r}: {exc.strerror}") from None
 
 
 def _not_an_event(path: Path, number: int, why: str) -> str:
-    return (f"mine: line {number} of {str(path)!r} is not a trace event ({why}); give run "
+    return (f"line {number} of {str(path)!r} is not a trace event ({why}); give run "
             "folders that 'embodied-pet run' wrote, or run the episode again")
 
 
