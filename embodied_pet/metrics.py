@@ -234,11 +234,18 @@ def read_rows(csv_text: str) -> list[dict[str, str]]:
     return list(csv.DictReader(csv_text.splitlines()))
 
 
-def from_run_folder(folder: str | Path, processes: Sequence[ProcessInfo]) -> dict[str, Any]:
-    """Episode, step and anticipation metrics recomputed from a run folder's files."""
+def read_run_folder(folder: str | Path) -> tuple[list[dict[str, str]], list[dict[str, Any]]]:
+    """A run folder's episode rows and trace events, as its files hold them."""
     folder = Path(folder)
     rows = read_rows((folder / "episode.csv").read_text())
     events = [json.loads(line) for line in (folder / "trace.jsonl").read_text().splitlines()]
+    return rows, events
+
+
+def from_run_folder(folder: str | Path, processes: Sequence[ProcessInfo]) -> dict[str, Any]:
+    """Episode, step and anticipation metrics recomputed from a run folder's files."""
+    folder = Path(folder)
+    rows, events = read_run_folder(folder)
     room = json.loads((folder / "config.json").read_text())["room"]
     return {"episode": episode_metrics(rows, events, room, processes),
             "steps": step_metrics(events), "anticipations": anticipation_metrics(events)}

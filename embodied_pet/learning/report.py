@@ -17,10 +17,10 @@ EXPLAINED = (
     f"*confidence*: the share of a condition's checks that held in the step's runs that reached "
     f"its goal; *confirmed* at {CONFIRMED_AT:g} or more unless it held as often in the runs that "
     "failed (a condition that never broke, such as `p7 is ANYTHING`, is no evidence either "
-    "way); *weak* otherwise; *proposed*: a condition a direct "
-    "child checks that the step does not declare, checked in at least half the reached runs, "
-    "that would be confirmed; *no evidence*: no run of the step reached its goal and checked it. *lead*: the median "
-    "ticks from its last holding check to the goal. Maintenance runs (the goal held already) and "
+    "way); *weak* otherwise; *proposed*: a condition a direct child checks that the step does "
+    "not declare, checked in at least half the reached runs, that would be confirmed; *no "
+    "evidence*: no run of the step reached its goal and checked it. *lead*: the median ticks "
+    "from its last holding check to the goal. Maintenance runs (the goal held already) and "
     "preempted runs (the arbiter ended them) are left out.")
 
 
@@ -86,7 +86,7 @@ def html_page(mined: Mined) -> str:
     out = [(f"<!doctype html><html><head><meta charset='utf-8'><title>Mined anticipations: "
             f"{html.escape(mined.library)}</title><style>{style}</style></head><body>"),
            f"<h1>Mined anticipations: {html.escape(mined.library)}</h1><ul>"]
-    out += [f"<li>{html.escape(line[2:]).replace('**', '')}</li>" for line in _summary(mined)]
+    out += [f"<li>{html.escape(line)}</li>" for line in summary_lines(mined)]
     out.append(f"</ul><p>{html.escape(EXPLAINED).replace('*', '')}</p>")
     for body in mined.bodies:
         out.append(f"<h2>{html.escape(body)}</h2><table><tr>"

@@ -14,7 +14,6 @@ import time
 import traceback
 from collections.abc import Sequence
 from dataclasses import dataclass
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from embodied_pet import config, metrics, plugins
@@ -112,12 +111,9 @@ def run_job(job: Job) -> dict[str, Any]:
             rows = metrics.read_rows(ep.table.to_csv())
             events = json.loads(json.dumps(ep.trace.events))  # what trace.jsonl holds
         else:  # the run folder's streamed files are the same rows and events
-            folder = Path(job.keep)
             ep = runner.run({**job.config, "record": {**job.config["record"], "figures": False}},
-                            folder)
-            rows = metrics.read_rows((folder / "episode.csv").read_text())
-            events = [json.loads(line) for line in
-                      (folder / "trace.jsonl").read_text().splitlines()]
+                            job.keep)
+            rows, events = metrics.read_run_folder(job.keep)
         return {"index": job.index, "episode": _episode_row(ep, rows, events),
                 "steps": metrics.step_metrics(events),
                 "anticipations": metrics.anticipation_metrics(events),
