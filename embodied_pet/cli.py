@@ -87,7 +87,8 @@ def _add_video(p: argparse.ArgumentParser) -> None:
     v.add_argument("--gl", help="off-screen GL backend: egl or osmesa (default: MUJOCO_GL, "
                                 "else EGL, then OSMesa)")
     v.add_argument("--camera", help="video camera, one of the body's (the MuJoCo pet: track "
-                                    "(default, follows the pet), overview, chase or follow; the grid has none)")
+                                    "(default, follows the pet), overview, chase or follow; "
+                                    "the grid has none)")
     v.add_argument("--size", help="video size WIDTHxHEIGHT (compare: of each panel), multiples "
                                   "of 16 (default 640x480)")
     v.add_argument("--fps", type=float, help="video frame rate (default 30)")
