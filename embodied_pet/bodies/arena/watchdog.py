@@ -28,15 +28,14 @@ WATCHDOGS = ("stop", "report")
 def inspect(body: Any) -> list[Violation]:
     """The checks that fail for ``body`` (a MujocoBody) now."""
     d, s, spec = body._d, body.settings, body.spec
-    at = f"at tick {body.tick_count} (sim time {body.time:.3f} s)"
-    if body._warning_numbers.any():
+    if any(body._warning_numbers.tolist()):
         return [Violation("warning", "physics", float(body._warning_numbers.sum()),
-                          f"MuJoCo warning {', '.join(body.physics.warnings())} {at}; the run "
-                          "stops rather than reset the state", fatal=True)]
+                          f"MuJoCo warning {', '.join(body.physics.warnings())} {_at(body)}; "
+                          "the run stops rather than reset the state", fatal=True)]
     qpos, qvel = d.qpos.tolist(), d.qvel.tolist()
     if not math.isfinite(sum(qpos) + sum(qvel)):
         return [Violation("non_finite", "physics", math.nan,
-                          f"non-finite physics state {at}", fatal=True)]
+                          f"non-finite physics state {_at(body)}", fatal=True)]
     out = []
     hx, hy = spec.size[0] / 2 + ROOM_SLACK, spec.size[1] / 2 + ROOM_SLACK
     for what, q, v in (("ball", body._ball_q, body._ball_v), ("pet", body._pet_q, body._pet_v)):
@@ -44,21 +43,27 @@ def inspect(body: Any) -> list[Violation]:
         if speed > s.max_speed:
             out.append(Violation("speed", what, speed,
                                  f"the {what} moves at {speed:.2f} m/s (above max_speed "
-                                 f"{s.max_speed:g} m/s) {at}"))
+                                 f"{s.max_speed:g} m/s) {_at(body)}"))
         x, y, z = qpos[q:q + 3]
         if not (abs(x) <= hx and abs(y) <= hy and -ROOM_SLACK <= z <= ROOM_TOP):
             out.append(Violation("left_room", what, max(abs(x), abs(y)),
                                  f"the {what} left the room: at ({x:.3f}, {y:.3f}, {z:.3f}) m "
-                                 f"{at}; the room is {spec.size[0]:g} x {spec.size[1]:g} m"))
+                                 f"{_at(body)}; the room is {spec.size[0]:g} x {spec.size[1]:g} m"))
     upright = body.physics.upright()
     if upright < UPRIGHT_MIN:
         out.append(Violation("tipped_over", "pet", upright,
                              f"the pet tipped over (upright {upright:.2f}, below "
-                             f"{UPRIGHT_MIN}) {at}", ends_episode=True))
+                             f"{UPRIGHT_MIN}) {_at(body)}", ends_episode=True))
     if body.battery.soc <= 0.0:
         out.append(Violation("battery_empty", "pet", 0.0,
-                             f"the pet's battery is empty {at}: its motors stop", stops=False))
+                             f"the pet's battery is empty {_at(body)}: its motors stop",
+                             stops=False))
     return out
+
+
+def _at(body: Any) -> str:
+    """When, for a violation's message (formatted only for a failing check)."""
+    return f"at tick {body.tick_count} (sim time {body.time:.3f} s)"
 
 
 def watch(body: Any, policy: str) -> None:

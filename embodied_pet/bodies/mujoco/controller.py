@@ -65,6 +65,9 @@ class ControllerConfig:
                 f"backoff_error ({self.backoff_error}) in (0, pi] rad")
 
 
+_HALF_PI = math.pi / 2
+
+
 def wrap(angle: float) -> float:
     """Angle wrapped to (-pi, pi]."""
     return math.atan2(math.sin(angle), math.cos(angle))
@@ -97,7 +100,7 @@ def drive_command(cfg: ControllerConfig, heading: float, target: float | None,
     if off >= cfg.turn_in_place:
         return 0.0, turn
     speed = cfg.cruise_speed if cruise is None else cruise
-    return speed * math.cos(off * (math.pi / 2) / cfg.turn_in_place), turn
+    return speed * math.cos(off * _HALF_PI / cfg.turn_in_place), turn
 
 
 class DriveResult(NamedTuple):
@@ -188,26 +191,27 @@ class Drive:
             playing: the toy is at the nose: drive at ``play_speed``.
         """
         cfg, d, m, step, n = self.cfg, self.data, self.model, self.step, self.substeps
-        qpos, qvel, ctrl, sensordata = d.qpos, d.qvel, d.ctrl, d.sensordata
-        force, velocity = d.actuator_force, d.actuator_velocity
+        # memoryviews of the state: an item is a Python float at a fraction of numpy's cost
+        qpos, qvel, ctrl = memoryview(d.qpos), memoryview(d.qvel), memoryview(d.ctrl)
+        force, velocity = memoryview(d.actuator_force), memoryview(d.actuator_velocity)
+        sensordata, watcher = memoryview(d.sensordata), self.on_period
         q, touch, (wl, wr), (af, at) = self._q, self._touch, self._wheels, self._act
         aligned, backoff_cos = self._cos_aligned, self._cos_backoff
         ux, uy = math.cos(target), math.sin(target)
         cruise = cfg.play_speed if playing else cfg.cruise_speed
         backing, reverse = self.backing, self.reverse
-        qp = qpos.tolist()
-        vx, vy = qvel[self._v:self._v + 2].tolist()
-        yaw = heading_of(qp[q + 3], qp[q + 4], qp[q + 5], qp[q + 6])
+        vx, vy = qvel[self._v], qvel[self._v + 1]
+        yaw = heading_of(qpos[q + 3], qpos[q + 4], qpos[q + 5], qpos[q + 6])
         speed = vx * math.cos(yaw) + vy * math.sin(yaw)  # the drive model's forward speed
         dv = self._accel * self.dt
         work = rolled = ex = ey = mx = my = lx = ly = 0.0
         was_aligned = False
         for _ in range(self.periods):
-            px, py = qp[q], qp[q + 1]
+            px, py = qpos[q], qpos[q + 1]
             if was_aligned:
                 mx += px - lx
                 my += py - ly
-            yaw = heading_of(qp[q + 3], qp[q + 4], qp[q + 5], qp[q + 6])
+            yaw = heading_of(qpos[q + 3], qpos[q + 4], qpos[q + 5], qpos[q + 6])
             cos_yaw, sin_yaw = math.cos(yaw), math.sin(yaw)
             c = cos_yaw * ux + sin_yaw * uy
             if reverse:  # the reflex's first part: straight back, clear of what was hit
@@ -225,15 +229,11 @@ class Drive:
             change = forward - speed
             speed += dv if change > dv else max(change, -dv)
             step(m, d, n)
-            if self.on_period is not None:
-                self.on_period()
-            f0, f1 = force.tolist()
-            v0, v1 = velocity.tolist()
-            p0, p1 = f0 * v0, f1 * v1
-            work += (max(0.0, p0)) + (max(0.0, p1))
-            qv = qvel.tolist()
-            rolled += abs(qv[wl]) + abs(qv[wr])
-            qp = qpos.tolist()
+            if watcher is not None:
+                watcher()
+            p0, p1 = force[0] * velocity[0], force[1] * velocity[1]
+            work += max(0.0, p0) + max(0.0, p1)
+            rolled += abs(qvel[wl]) + abs(qvel[wr])
             was_aligned = c > aligned
             if was_aligned:
                 ex += speed * cos_yaw
@@ -241,10 +241,10 @@ class Drive:
                 lx, ly = px, py
         pressed = None
         if was_aligned:
-            mx += qp[q] - lx
-            my += qp[q + 1] - ly
+            mx += qpos[q] - lx
+            my += qpos[q + 1] - ly
             if sensordata[touch] > 0.0:
-                vx, vy = qvel[self._v:self._v + 2].tolist()
+                vx, vy = qvel[self._v], qvel[self._v + 1]
                 pressed = (speed * cos_yaw, speed * sin_yaw, vx, vy)
         self.backing, self.reverse = backing, reverse
         dt = self.dt
