@@ -139,8 +139,8 @@ def measured(results: dict[str, Any]) -> str:
     seconds, best = results["simulated_s"], results["best"]
     episode, old_raw = seconds / best["episode"], seconds / best["old raw"]
     overhead, cheaper = results["overhead_best"], best["old raw"] / best["raw"]
-    than_old = (f"above the old 1.15: the physics got {cheaper:.1f}× cheaper, the controller's "
-                "Python loop did not" if overhead > 1.15 else
+    than_old = (f"above the old 1.15: the physics got {cheaper:.1f}× cheaper, the Python of a "
+                "tick (the controller's loop most of it) less so" if overhead > 1.15 else
                 f"within the old 1.15; the physics got {cheaper:.1f}× cheaper")
     total = sum(results["split"].values())
     parts = ", ".join(f"{k} {100 * results['split'][k] / total:.0f}%"

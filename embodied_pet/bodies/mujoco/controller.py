@@ -191,10 +191,11 @@ class Drive:
             playing: the toy is at the nose: drive at ``play_speed``.
         """
         cfg, d, m, step, n = self.cfg, self.data, self.model, self.step, self.substeps
-        # memoryviews of the state: an item is a Python float at a fraction of numpy's cost
-        qpos, qvel, ctrl = memoryview(d.qpos), memoryview(d.qvel), memoryview(d.ctrl)
-        force, velocity = memoryview(d.actuator_force), memoryview(d.actuator_velocity)
-        sensordata, watcher = memoryview(d.sensordata), self.on_period
+        # the state as memoryviews of doubles: an item is a Python float, at a fraction of the
+        # cost of numpy's item access or tolist
+        qpos, qvel, ctrl = _doubles(d.qpos), _doubles(d.qvel), _doubles(d.ctrl)
+        force, velocity = _doubles(d.actuator_force), _doubles(d.actuator_velocity)
+        sensordata, watcher = _doubles(d.sensordata), self.on_period
         q, touch, (wl, wr), (af, at) = self._q, self._touch, self._wheels, self._act
         aligned, backoff_cos = self._cos_aligned, self._cos_backoff
         ux, uy = math.cos(target), math.sin(target)
@@ -250,6 +251,11 @@ class Drive:
         dt = self.dt
         return DriveResult(work * dt, rolled * self._rim * dt, (ex * dt, ey * dt), (mx, my),
                            pressed)
+
+
+def _doubles(array: Any) -> memoryview[float]:
+    """A float64 array's items as Python floats (read and written in place)."""
+    return memoryview(array).cast("B").cast("d")
 
 
 def heading_of(w: float, x: float, y: float, z: float) -> float:
