@@ -232,7 +232,7 @@ class Drive:
             step(m, d, n)
             if watcher is not None:
                 watcher()
-            p0, p1 = force[0] * velocity[0], force[1] * velocity[1]
+            p0, p1 = force[af] * velocity[af], force[at] * velocity[at]  # the motors' power
             work += max(0.0, p0) + max(0.0, p1)
             rolled += abs(qvel[wl]) + abs(qvel[wr])
             was_aligned = c > aligned
