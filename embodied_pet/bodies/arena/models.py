@@ -10,7 +10,6 @@ from __future__ import annotations
 import copy
 import dataclasses
 import functools
-import hashlib
 import importlib.resources
 import math
 import os
@@ -20,6 +19,7 @@ from typing import Any
 import numpy as np
 from dm_control import mjcf
 
+from embodied_pet.bodies.arena.compiled import models_digest
 from embodied_pet.bodies.arena.rooms import (  # noqa: F401  (re-exported: the room API)
     BALL_RADIUS,
     DOCK_RADIUS,
@@ -206,10 +206,7 @@ def parsed(path: Path) -> mjcf.RootElement:
     """``mjcf.from_path(path)``, a fresh copy to shape: the parse (most of a body's build: some
     0.1 s for scene.xml and its included pet.xml) is done once per process and content of the
     folder's models, and later builds deep-copy it (about half that)."""
-    content = hashlib.sha256()
-    for model in sorted(path.parent.glob("*.xml")):  # the file and those it may include
-        content.update(model.name.encode() + b"\0" + model.read_bytes() + b"\0")
-    return copy.deepcopy(_parse(str(path), content.hexdigest()))
+    return copy.deepcopy(_parse(str(path), models_digest(path.parent)))
 
 
 @functools.lru_cache(maxsize=8)

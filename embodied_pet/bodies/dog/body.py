@@ -32,8 +32,9 @@ from dm_control import mjcf
 
 from embodied_pet.bodies.arena import odor
 from embodied_pet.bodies.arena.body import RESULTS, ArenaBody
+from embodied_pet.bodies.arena.compiled import CompiledScenes
 from embodied_pet.bodies.arena.faults import Faults
-from embodied_pet.bodies.arena.models import RoomSpec, room_scene, scaled
+from embodied_pet.bodies.arena.models import RoomSpec, model_dir, room_scene, scaled
 from embodied_pet.bodies.arena.rooms import random_start, room_variant
 from embodied_pet.bodies.arena.skirting import Skirting
 from embodied_pet.bodies.dog.gait import GaitParams, neutral_feet
@@ -156,6 +157,15 @@ def build_model(spec: RoomSpec) -> tuple[mjcf.RootElement, str]:
     return root, attachment_prefix(dog)
 
 
+def _compile(spec: RoomSpec) -> tuple[tuple[mjcf.RootElement, str], DogPhysics]:
+    root, prefix = build_model(spec)
+    return (root, prefix), DogPhysics.from_mjcf_model(root)
+
+
+SCENES = CompiledScenes(_compile, model_dir)
+"""The dog's compiled scenes in this process (see :mod:`~embodied_pet.bodies.arena.compiled`)."""
+
+
 class DogBody(ArenaBody):
     """The dog in its room.
 
@@ -174,8 +184,7 @@ class DogBody(ArenaBody):
         if not own_start:
             spec = random_start(spec, self.rng, START_MARGIN)
         self.spec = spec
-        self.mjcf_model, self.prefix = build_model(spec)
-        self.physics = DogPhysics.from_mjcf_model(self.mjcf_model)
+        (self.mjcf_model, self.prefix), self.physics = SCENES.get(spec)
         m = self._m = self.physics.model.ptr
         d = self._d = self.physics.data.ptr
         x, y, heading = spec.pet_start

@@ -31,18 +31,29 @@ from typing import Any
 
 import mujoco
 import numpy as np
+from dm_control import mjcf
 
 from embodied_pet.bodies.arena import odor
 from embodied_pet.bodies.arena.body import RESULTS, ArenaBody
+from embodied_pet.bodies.arena.compiled import CompiledScenes
 from embodied_pet.bodies.arena.faults import Faults
-from embodied_pet.bodies.arena.models import build_scene, room_variant
-from embodied_pet.bodies.arena.rooms import random_start
+from embodied_pet.bodies.arena.models import build_scene, model_dir, room_variant
+from embodied_pet.bodies.arena.rooms import RoomSpec, random_start
 from embodied_pet.bodies.mujoco.controller import ControllerConfig, Drive, heading_of
 from embodied_pet.bodies.mujoco.physics import DriveLimits, PetPhysics
 from embodied_pet.bodies.mujoco.settings import MujocoSettings
 from embodied_pet.core.outcomes import Amplitude, Vector, change_of
 from embodied_pet.errors import ConfigError
 from embodied_pet.skills.movement import PRIMITIVE_AXES as AXES
+
+
+def _compile(spec: RoomSpec) -> tuple[mjcf.RootElement, PetPhysics]:
+    root = build_scene(spec)
+    return root, PetPhysics.from_mjcf_model(root)
+
+
+SCENES = CompiledScenes(_compile, model_dir)
+"""The wheeled pet's compiled scenes in this process (:mod:`embodied_pet.bodies.arena.compiled`)."""
 
 
 class MujocoBody(ArenaBody):
@@ -61,8 +72,7 @@ class MujocoBody(ArenaBody):
         if not own_start:
             spec = random_start(spec, self.rng)
         self.spec = spec
-        self.mjcf_model = build_scene(spec)
-        self.physics = PetPhysics.from_mjcf_model(self.mjcf_model)
+        self.mjcf_model, self.physics = SCENES.get(spec)
         self.physics.place_pet(*spec.pet_start)
         self.physics.place_ball(*spec.ball)
         m = self._m = self.physics.model.ptr
