@@ -62,7 +62,7 @@ def test_a_fault_that_changes_its_bodys_model_leaves_the_next_body_as_built() ->
     scenes.clear()
     fresh, _ = _trajectory(_config("mujoco", 8))
     scenes.clear()
-    slipped, ep = _trajectory(_config("mujoco", 8, [["wheel_slip", 1]]))
+    slipped, _ = _trajectory(_config("mujoco", 8, [["wheel_slip", 1]]))
     assert slipped != fresh  # the fault lowered this body's friction in its own model
     after, _ = _trajectory(_config("mujoco", 8))
     assert after == fresh
