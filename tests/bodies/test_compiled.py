@@ -51,6 +51,9 @@ def test_a_body_built_again_copies_the_compiled_scene_and_runs_the_same_episode(
     again, b = _trajectory(cfg)
     assert len(builds) == 1  # the second body copied the scene
     assert again == first
+    monkeypatch.setattr(scenes, "get", scenes._build)  # the physics as compiled, no copy
+    fresh, _ = _trajectory(cfg)
+    assert fresh == first
     assert b.body.physics.model.ptr is not a.body.physics.model.ptr
     assert b.body.physics.data.ptr is not a.body.physics.data.ptr
     assert b.body.mjcf_model is a.body.mjcf_model
@@ -106,7 +109,7 @@ def test_the_least_recently_built_scene_goes_first_and_a_negative_zero_is_its_ow
 
     scenes = CompiledScenes(build, lambda: tmp_path, size=2)
     a, b, c = (RoomSpec(pet_start=(x, 0.0, 0.0)) for x in (0.1, 0.2, 0.3))
-    for spec in (a, b, a, c, a, b):  # c pushes out b (a was built more recently), b is built again
+    for spec in (a, b, a, c, a, b):  # c pushes out b (a was used more recently), b is built again
         root, physics = scenes.get(spec)
         assert root == "root" and physics.name == repr(spec.pet_start)
     assert built == [a.pet_start, b.pet_start, c.pet_start, b.pet_start]

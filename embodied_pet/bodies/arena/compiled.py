@@ -6,7 +6,9 @@ seeds, a test builds the same body twice: each of those built the scene from the
 some 0.2 s, the wheeled pet's 0.1 s on a busy machine) to the same compiled model. A
 :class:`CompiledScenes` keys a body kind's scenes by the room as the body builds it (its
 ``repr``: the start pose and the ball included, ``-0.0`` apart from ``0.0``), the models folder
-and a digest of its XML files, so an edited model is built again. Each body gets a copy of the
+and a digest of its XML files (the models have no other files), so an edited model is built
+again; what the build takes from the code (the dog's timestep, dm_control's quadruped) is fixed
+for the process. Each body gets a copy of the
 physics (``Physics.copy()``: its own model and data), so a fault that changes a body's model or
 a step of its physics leaves the next body untouched; the MJCF root is shared, as what the
 physics was compiled from (read it, do not edit it).
@@ -33,8 +35,8 @@ class Copyable(Protocol):
 P = TypeVar("P", bound=Copyable)
 
 SCENES_KEPT = 8
-"""Scenes a body kind keeps (the least recently built go first); a scene is some 0.3 MB of model
-and data plus its MJCF tree."""
+"""Scenes a body kind keeps (the least recently used go first); a wheeled pet's scene takes some
+3 MB (model, data and MJCF tree)."""
 
 
 def models_digest(folder: Path) -> str:

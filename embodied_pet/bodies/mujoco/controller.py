@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, cast
 
 
 @dataclass(frozen=True)
@@ -255,7 +255,11 @@ class Drive:
 
 def _doubles(array: Any) -> memoryview[float]:
     """A float64 array's items as Python floats (read and written in place)."""
-    return memoryview(array).cast("B").cast("d")
+    view = memoryview(array)
+    if view.format != "d" or view.ndim != 1:
+        raise TypeError(f"controller: expected a 1-D float64 array of MjData, got format "
+                        f"{view.format!r} with {view.ndim} dimensions")
+    return cast("memoryview[float]", view)
 
 
 def heading_of(w: float, x: float, y: float, z: float) -> float:
