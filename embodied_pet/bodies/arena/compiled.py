@@ -8,10 +8,10 @@ some 0.2 s, the wheeled pet's 0.1 s on a busy machine) to the same compiled mode
 ``repr``: the start pose and the ball included, ``-0.0`` apart from ``0.0``), the models folder
 and a digest of its XML files (the models have no other files), so an edited model is built
 again; what the build takes from the code (the dog's timestep, dm_control's quadruped) is fixed
-for the process. Each body gets a copy of the
-physics (``Physics.copy()``: its own model and data), so a fault that changes a body's model or
-a step of its physics leaves the next body untouched; the MJCF root is shared, as what the
-physics was compiled from (read it, do not edit it).
+for the process. Each body gets a copy of the physics (``Physics.copy()``: its own model and
+data), so a fault that changes a body's model or a step of its physics leaves the next body
+untouched; the MJCF root is shared, as what the physics was compiled from (read it, do not edit
+it).
 """
 
 from __future__ import annotations
