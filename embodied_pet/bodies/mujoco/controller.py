@@ -165,6 +165,12 @@ class Drive:
         self._cos_aligned = math.cos(aligned)
         self._cos_backoff = math.cos(cfg.backoff_error)
         self._reverse_periods = round(cfg.backoff_time / self.dt)
+        # the state as memoryviews of doubles, made once as the indices are: an item is a
+        # Python float, at a fraction of the cost of numpy's item access or tolist
+        d = data
+        self._views = (_doubles(d.qpos), _doubles(d.qvel), _doubles(d.ctrl),
+                       _doubles(d.actuator_force), _doubles(d.actuator_velocity),
+                       _doubles(d.sensordata))
         self.backing, self.reverse = False, 0
 
     def coast(self) -> None:
@@ -191,11 +197,8 @@ class Drive:
             playing: the toy is at the nose: drive at ``play_speed``.
         """
         cfg, d, m, step, n = self.cfg, self.data, self.model, self.step, self.substeps
-        # the state as memoryviews of doubles: an item is a Python float, at a fraction of the
-        # cost of numpy's item access or tolist
-        qpos, qvel, ctrl = _doubles(d.qpos), _doubles(d.qvel), _doubles(d.ctrl)
-        force, velocity = _doubles(d.actuator_force), _doubles(d.actuator_velocity)
-        sensordata, watcher = _doubles(d.sensordata), self.on_period
+        qpos, qvel, ctrl, force, velocity, sensordata = self._views
+        watcher = self.on_period
         q, touch, (wl, wr), (af, at) = self._q, self._touch, self._wheels, self._act
         aligned, backoff_cos = self._cos_aligned, self._cos_backoff
         ux, uy = math.cos(target), math.sin(target)
